@@ -1,0 +1,83 @@
+// magchain command line: run | forces (verify and test are dispatched by ./magchain).
+#include "forces_command.h"
+#include "input_error.h"
+#include "scene.h"
+#include "simulation.h"
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* usage_text =
+    "usage: magchain run CASE.prm [--set \"Section/param=value\"]... [--output DIR]\n"
+    "       magchain forces CASE.prm [--solver fe|sph|both] [--set ...]\n";
+
+struct CommandLine {
+  std::string command;
+  std::string case_file;
+  std::vector<std::string> overrides;
+  std::string output_directory;
+  std::string solver;
+  bool resume = false;
+};
+
+CommandLine parse_command_line(int argc, char** argv) {
+  CommandLine line;
+  if (argc < 2)
+    throw magchain::InputError("missing command");
+  line.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const std::string& option) {
+      if (i + 1 >= argc)
+        throw magchain::InputError(option + " needs a value");
+      return std::string(argv[++i]);
+    };
+    if (arg == "--set")
+      line.overrides.push_back(value(arg));
+    else if (arg.rfind("--set=", 0) == 0)
+      line.overrides.push_back(arg.substr(6));
+    else if (arg == "--output")
+      line.output_directory = value(arg);
+    else if (arg == "--solver")
+      line.solver = value(arg);
+    else if (!arg.empty() && arg[0] == '-')
+      throw magchain::InputError("unknown option '" + arg + "'");
+    else if (line.case_file.empty())
+      line.case_file = arg;
+    else
+      throw magchain::InputError("unexpected argument '" + arg + "'");
+  }
+  if (line.case_file.empty())
+    throw magchain::InputError("missing CASE.prm");
+  return line;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const CommandLine line = parse_command_line(argc, argv);
+    if (line.command == "run") {
+      magchain::Scene scene = magchain::read_scene(line.case_file, line.overrides);
+      if (!line.output_directory.empty())
+        scene.output.directory = line.output_directory;
+      return magchain::run_simulation(scene);
+    }
+    if (line.command == "forces") {
+      const magchain::Scene scene = magchain::read_scene(line.case_file, line.overrides);
+      return magchain::forces_command(scene, line.solver, std::cout);
+    }
+    throw magchain::InputError("unknown command '" + line.command + "'");
+  } catch (const magchain::InputError& e) {
+    std::cerr << "magchain: error: " << e.what() << "\n";
+    if (argc < 2)
+      std::cerr << usage_text;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "magchain: failed: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,512 @@
+#include "scene.h"
+
+#include "units.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <regex>
+#include <sstream>
+
+namespace magchain {
+
+using dealii::ParameterHandler;
+using dealii::Patterns::Anything;
+using dealii::Patterns::Selection;
+
+namespace {
+
+// deal.II exception texts span many lines; keep the "Additional information" part
+// on one line.
+std::string one_line(const std::string& text) {
+  std::string message = text;
+  const auto info = message.find("Additional information:");
+  if (info != std::string::npos)
+    message = message.substr(info + std::string("Additional information:").size());
+  const auto stacktrace = message.find("Stacktrace:");
+  if (stacktrace != std::string::npos)
+    message = message.substr(0, stacktrace);
+  std::string collapsed;
+  bool space = false;
+  for (char c : message) {
+    if (c == '\n' || c == '\t' || c == ' ' || c == '-') {
+      if (c == '-' && !space && !collapsed.empty()) {
+        collapsed += c;
+        continue;
+      }
+      space = true;
+      continue;
+    }
+    if (space && !collapsed.empty())
+      collapsed += ' ';
+    space = false;
+    collapsed += c;
+  }
+  while (!collapsed.empty() && collapsed.back() == '-')
+    collapsed.pop_back();
+  return collapsed;
+}
+
+std::string trim(const std::string& s) {
+  const auto begin = s.find_first_not_of(" \t");
+  if (begin == std::string::npos)
+    return "";
+  const auto end = s.find_last_not_of(" \t");
+  return s.substr(begin, end - begin + 1);
+}
+
+// Reads a quantity of the current subsection; `path` names it in errors.
+double quantity(ParameterHandler& prm, const std::string& section, const std::string& name,
+                Dimension dimension) {
+  return parse_quantity(prm.get(name), dimension, section + "/" + name);
+}
+
+std::vector<std::array<double, 2>> parse_centers(const std::string& text, double to_si) {
+  std::vector<std::array<double, 2>> centers;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ';')) {
+    item = trim(item);
+    if (item.empty())
+      continue;
+    const auto comma = item.find(',');
+    if (comma == std::string::npos)
+      throw InputError("Particles/centers: '" + item + "' is not a pair 'x, y'");
+    const double x = parse_quantity(item.substr(0, comma), Dimension::length, "Particles/centers");
+    const double y = parse_quantity(item.substr(comma + 1), Dimension::length, "Particles/centers");
+    centers.push_back({x * to_si, y * to_si});
+  }
+  return centers;
+}
+
+std::vector<double> parse_list(const std::string& text, const std::string& parameter) {
+  std::vector<double> values;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    item = trim(item);
+    if (!item.empty())
+      values.push_back(parse_quantity(item, Dimension::dimensionless, parameter));
+  }
+  return values;
+}
+
+void apply_override(ParameterHandler& prm, const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos)
+    throw InputError("--set '" + assignment + "': expected \"Section/param=value\"");
+  const std::string path = trim(assignment.substr(0, equals));
+  const std::string value = trim(assignment.substr(equals + 1));
+  std::vector<std::string> sections;
+  std::stringstream parts(path);
+  std::string part;
+  while (std::getline(parts, part, '/'))
+    sections.push_back(trim(part));
+  if (sections.size() < 2)
+    throw InputError("--set '" + assignment + "': the parameter needs its section, e.g. Fluid/viscosity");
+  const std::string name = sections.back();
+  sections.pop_back();
+  // enter_subsection() creates missing sections silently, so check names first.
+  for (const auto& s : sections)
+    prm.enter_subsection(s);
+  try {
+    prm.get(name);
+  } catch (...) {
+    for (std::size_t i = 0; i < sections.size(); ++i)
+      prm.leave_subsection();
+    throw InputError("--set: unknown parameter '" + path + "'");
+  }
+  try {
+    prm.set(name, value);
+  } catch (const std::exception& e) {
+    for (std::size_t i = 0; i < sections.size(); ++i)
+      prm.leave_subsection();
+    throw InputError("--set: invalid value '" + value + "' for " + path + " (" + one_line(e.what()) +
+                     ")");
+  }
+  for (std::size_t i = 0; i < sections.size(); ++i)
+    prm.leave_subsection();
+}
+
+Scene parse_scene(ParameterHandler& prm) {
+  Scene scene;
+
+  prm.enter_subsection("Domain");
+  scene.domain.type = prm.get("type") == "free space" ? DomainType::free_space : DomainType::channel;
+  scene.domain.length = quantity(prm, "Domain", "length", Dimension::length);
+  scene.domain.height = quantity(prm, "Domain", "height", Dimension::length);
+  prm.leave_subsection();
+
+  prm.enter_subsection("Fluid");
+  scene.fluid.density = quantity(prm, "Fluid", "density", Dimension::density);
+  scene.fluid.viscosity = quantity(prm, "Fluid", "viscosity", Dimension::dynamic_viscosity);
+  const double reynolds = quantity(prm, "Fluid", "Reynolds number", Dimension::dimensionless);
+  prm.leave_subsection();
+
+  prm.enter_subsection("Flow");
+  const std::string mode = prm.get("mode");
+  scene.flow.mode = mode == "saos" ? FlowMode::saos : mode == "steady" ? FlowMode::steady : FlowMode::rest;
+  scene.flow.shear_rate_amplitude =
+      quantity(prm, "Flow", "shear rate amplitude", Dimension::strain_rate);
+  scene.flow.angular_frequency =
+      quantity(prm, "Flow", "angular frequency", Dimension::angular_frequency);
+  scene.flow.initial_velocity =
+      prm.get("initial velocity") == "rest" ? InitialVelocity::rest : InitialVelocity::linear_shear;
+  prm.leave_subsection();
+
+  prm.enter_subsection("Particles");
+  scene.particles.radius = quantity(prm, "Particles", "radius", Dimension::length);
+  scene.particles.centers = parse_centers(prm.get("centers"), 1.0);
+  scene.particles.susceptibility = parse_list(prm.get("susceptibility"), "Particles/susceptibility");
+  if (scene.particles.susceptibility.size() == 1 && scene.particles.count() > 1)
+    scene.particles.susceptibility.assign(scene.particles.count(),
+                                          scene.particles.susceptibility.front());
+  prm.leave_subsection();
+
+  prm.enter_subsection("Magnetics");
+  const std::string solver = prm.get("solver");
+  scene.magnetics.solver = solver == "fe"    ? MagneticSolverKind::fe
+                           : solver == "sph" ? MagneticSolverKind::sph
+                                             : MagneticSolverKind::none;
+  scene.magnetics.applied_field =
+      quantity(prm, "Magnetics", "applied field", Dimension::magnetic_field);
+  scene.magnetics.vacuum_permeability =
+      quantity(prm, "Magnetics", "vacuum permeability", Dimension::permeability);
+  scene.magnetics.mason_number =
+      quantity(prm, "Magnetics", "Mason number", Dimension::dimensionless);
+  scene.magnetics.wall_condition = prm.get("wall condition");
+  prm.leave_subsection();
+
+  prm.enter_subsection("SPH");
+  scene.sph.particles_per_radius =
+      quantity(prm, "SPH", "particles per radius", Dimension::dimensionless);
+  scene.sph.particle_spacing = quantity(prm, "SPH", "particle spacing", Dimension::length);
+  scene.sph.smoothing_length_factor =
+      quantity(prm, "SPH", "smoothing length factor", Dimension::dimensionless);
+  scene.sph.kernel = prm.get("kernel") == "quintic spline" ? KernelKind::quintic_spline
+                                                           : KernelKind::wendland_c2;
+  scene.sph.density_variation = quantity(prm, "SPH", "density variation", Dimension::dimensionless);
+  scene.sph.speed_of_sound = quantity(prm, "SPH", "speed of sound", Dimension::velocity);
+  scene.sph.background_pressure =
+      quantity(prm, "SPH", "background pressure", Dimension::dimensionless);
+  scene.sph.cfl_number = quantity(prm, "SPH", "CFL number", Dimension::dimensionless);
+  scene.sph.viscous_time_step_factor =
+      quantity(prm, "SPH", "viscous time step factor", Dimension::dimensionless);
+  scene.sph.viscosity =
+      prm.get("viscosity") == "implicit" ? ViscosityTreatment::implicit_ : ViscosityTreatment::explicit_;
+  scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Time");
+  scene.time.periods = quantity(prm, "Time", "periods", Dimension::dimensionless);
+  scene.time.end_strain = quantity(prm, "Time", "end strain", Dimension::dimensionless);
+  scene.time.end_time = quantity(prm, "Time", "end time", Dimension::time);
+  scene.time.max_steps = static_cast<long>(quantity(prm, "Time", "max steps", Dimension::dimensionless));
+  prm.leave_subsection();
+
+  prm.enter_subsection("Rheology");
+  scene.rheology.analysis_periods =
+      quantity(prm, "Rheology", "analysis periods", Dimension::dimensionless);
+  scene.rheology.steady_window_strain =
+      quantity(prm, "Rheology", "steady window strain", Dimension::dimensionless);
+  scene.rheology.steady_tolerance =
+      quantity(prm, "Rheology", "steady tolerance", Dimension::dimensionless);
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  scene.output.directory = prm.get("directory");
+  scene.output.snapshot_interval = quantity(prm, "Output", "snapshot interval", Dimension::time);
+  scene.output.stress_samples_per_period =
+      static_cast<int>(quantity(prm, "Output", "stress samples per period", Dimension::dimensionless));
+  scene.output.progress_interval = quantity(prm, "Output", "progress interval", Dimension::time);
+  prm.leave_subsection();
+
+  // A case may be given by its dimensionless numbers: Re fixes the density,
+  // Mn the applied field (the paper changes Re through rho and Mn through H0).
+  if (reynolds < 0)
+    throw InputError("Fluid/Reynolds number must be >= 0 (0 = use Fluid/density)");
+  if (reynolds > 0)
+    scene.fluid.density = reynolds * scene.fluid.viscosity /
+                          (scene.flow.shear_rate_amplitude * scene.domain.height * scene.domain.height);
+  if (scene.magnetics.mason_number < 0)
+    throw InputError("Magnetics/Mason number must be >= 0 (0 = use Magnetics/applied field)");
+  if (scene.magnetics.mason_number > 0) {
+    if (scene.particles.susceptibility.empty() || scene.particles.susceptibility[0] == 0)
+      throw InputError("Magnetics/Mason number needs cylinders with a non-zero Particles/susceptibility");
+    scene.magnetics.applied_field = scene.applied_field_for_mason(scene.magnetics.mason_number);
+  }
+  return scene;
+}
+
+std::string file_stem(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  auto dot = base.find_last_of('.');
+  return dot == std::string::npos ? base : base.substr(0, dot);
+}
+
+Scene read_scene_impl(const std::string& text, const std::string& origin,
+                      const std::vector<std::string>& overrides) {
+  ParameterHandler prm;
+  declare_scene_parameters(prm);
+  try {
+    std::istringstream in(text);
+    prm.parse_input(in, origin, "", /*skip_undefined=*/false);
+  } catch (const std::exception& e) {
+    throw InputError(origin + ": " + one_line(e.what()));
+  }
+  for (const auto& assignment : overrides)
+    apply_override(prm, assignment);
+  Scene scene = parse_scene(prm);
+  validate_scene(scene);
+  return scene;
+}
+
+} // namespace
+
+double Scene::effective_polarization() const {
+  if (particles.susceptibility.empty())
+    return 0;
+  const double chi = particles.susceptibility.front();
+  return chi / (3.0 + chi);
+}
+
+double Scene::applied_field_for_mason(double mason) const {
+  const double bhat = effective_polarization();
+  return std::sqrt(flow.shear_rate_amplitude * fluid.viscosity /
+                   (magnetics.vacuum_permeability * bhat * bhat * mason));
+}
+
+DimensionlessNumbers Scene::dimensionless() const {
+  DimensionlessNumbers numbers;
+  const double gdot0 = flow.shear_rate_amplitude;
+  numbers.reynolds = fluid.density * gdot0 * domain.height * domain.height / fluid.viscosity;
+  numbers.particle_reynolds =
+      fluid.density * gdot0 * particles.radius * particles.radius / fluid.viscosity;
+  const double bhat = effective_polarization();
+  const double magnetic = magnetics.vacuum_permeability * bhat * bhat *
+                          magnetics.applied_field * magnetics.applied_field;
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool field = magnetic > 0 && particles.count() > 0;
+  numbers.mason = field ? gdot0 * fluid.viscosity / magnetic : inf;
+  numbers.mason_frequency = field ? flow.angular_frequency * fluid.viscosity / magnetic : inf;
+  numbers.strain_amplitude = flow.strain_amplitude();
+  numbers.blockage = particles.count() * 2.0 * particles.radius / domain.height;
+  return numbers;
+}
+
+double Scene::end_time() const {
+  if (time.end_time > 0)
+    return time.end_time;
+  if (flow.mode == FlowMode::saos)
+    return time.periods * 2.0 * M_PI / flow.angular_frequency;
+  return time.end_strain / flow.shear_rate_amplitude;
+}
+
+void declare_scene_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Domain");
+  prm.declare_entry("type", "channel", Selection("channel|free space"),
+                    "channel: periodic in x, walls at y = 0 and y = H; free space: cylinders in "
+                    "an unbounded fluid (magnetics only)");
+  prm.declare_entry("length", "0.01", Anything(), "Periodic length L of the channel [m]");
+  prm.declare_entry("height", "0.025", Anything(), "Channel height H (wall distance) [m]");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Fluid");
+  prm.declare_entry("density", "1000", Anything(), "Fluid density rho [kg/m^3]");
+  prm.declare_entry("viscosity", "1", Anything(), "Dynamic viscosity eta0 [Pa s]");
+  prm.declare_entry("Reynolds number", "0", Anything(),
+                    "If > 0: Re = rho gdot0 H^2 / eta0 sets the density (the paper changes Re "
+                    "through rho)");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Flow");
+  prm.declare_entry("mode", "saos", Selection("saos|steady|rest"),
+                    "saos: walls at -/+ U0 cos(omega t); steady: walls at -/+ U0; rest: walls fixed");
+  prm.declare_entry("shear rate amplitude", "0.8", Anything(),
+                    "gdot0 = 2 U0 / H, the (amplitude of the) wall shear rate [1/s]");
+  prm.declare_entry("angular frequency", "2 pi", Anything(),
+                    "omega of the oscillation [rad/s]; strain amplitude gamma0 = gdot0/omega");
+  prm.declare_entry("initial velocity", "linear shear", Selection("rest|linear shear"),
+                    "Initial fluid velocity: at rest, or the linear profile between the walls");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Particles");
+  prm.declare_entry("radius", "0.00125", Anything(), "Cylinder radius a [m]");
+  prm.declare_entry("susceptibility", "1", Anything(),
+                    "Magnetic susceptibility chi = mu/mu0 - 1 (one value, or one per cylinder)");
+  prm.declare_entry("centers", "", Anything(),
+                    "Cylinder centres \"x1,y1; x2,y2; ...\" [m]; empty: no cylinders");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Magnetics");
+  prm.declare_entry("solver", "none", Selection("fe|sph|none"),
+                    "fe: deal.II finite elements (default for magnetic cases); sph: the paper's SPH "
+                    "solver; none: no magnetic forces");
+  prm.declare_entry("applied field", "0", Anything(), "Uniform applied field H0 along y [A/m]");
+  prm.declare_entry("vacuum permeability", "4e-7 pi", Anything(), "mu0 [H/m]");
+  prm.declare_entry("Mason number", "0", Anything(),
+                    "If > 0: Mn = gdot0 eta0 / (mu0 bhat^2 H0^2) sets H0 (eq. 8)");
+  prm.declare_entry("wall condition", "dirichlet", Selection("dirichlet"),
+                    "Channel walls: phi = 0 at y = 0 and phi = H0 H at y = H");
+  prm.leave_subsection();
+
+  prm.enter_subsection("SPH");
+  prm.declare_entry("particles per radius", "18.75", Anything(),
+                    "Resolution a/dp (the paper's converged value is 18.75)");
+  prm.declare_entry("particle spacing", "0", Anything(),
+                    "Particle spacing dp [m]; 0 = radius / particles per radius");
+  prm.declare_entry("smoothing length factor", "1.3", Anything(), "h / dp");
+  prm.declare_entry("kernel", "wendland c2", Selection("wendland c2|quintic spline"),
+                    "Smoothing kernel (support 2h for Wendland C2, 3h for the quintic spline)");
+  prm.declare_entry("density variation", "0.01", Anything(),
+                    "Target relative density variation delta; sets the speed of sound");
+  prm.declare_entry("speed of sound", "0", Anything(),
+                    "Artificial speed of sound c [m/s]; 0 = from Mach <= sqrt(delta) and the "
+                    "viscous condition of Morris et al. (1997)");
+  prm.declare_entry("background pressure", "0", Anything(),
+                    "Background pressure as a fraction of rho0 c^2 (against tensile instability)");
+  prm.declare_entry("CFL number", "0.25", Anything(), "dt <= CFL h / (c + |v|max)");
+  prm.declare_entry("viscous time step factor", "0.125", Anything(), "dt <= factor h^2 / nu");
+  prm.declare_entry("viscosity", "explicit", Selection("explicit|implicit"),
+                    "Time integration of the viscous term");
+  prm.declare_entry("threads", "0", Anything(), "OpenMP threads for the SPH loops; 0 = all cores");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Time");
+  prm.declare_entry("periods", "3", Anything(), "SAOS: number of oscillation periods simulated");
+  prm.declare_entry("end strain", "5", Anything(), "Steady shear: simulated strain gdot0 t");
+  prm.declare_entry("end time", "0", Anything(), "End time [s]; overrides periods/end strain if > 0");
+  prm.declare_entry("max steps", "0", Anything(), "Stop after this many steps; 0 = no limit");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Rheology");
+  prm.declare_entry("analysis periods", "1", Anything(),
+                    "SAOS: harmonic analysis over the last K full periods");
+  prm.declare_entry("steady window strain", "0.5", Anything(),
+                    "Steady: sigma* is averaged over windows of this strain");
+  prm.declare_entry("steady tolerance", "1e-3", Anything(),
+                    "Steady: stop when two successive window averages differ by less than this");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  prm.declare_entry("directory", "", Anything(), "Output directory; empty = output/<case name>");
+  prm.declare_entry("snapshot interval", "0", Anything(),
+                    "Time between particle snapshots (HDF5 + XDMF) [s]; 0 = first and last only");
+  prm.declare_entry("stress samples per period", "400", Anything(),
+                    "Rows of stress.csv per oscillation period (steady: per unit strain)");
+  prm.declare_entry("progress interval", "0", Anything(),
+                    "Wall seconds between progress lines; 0 = 1 s on a terminal, 30 s otherwise");
+  prm.leave_subsection();
+}
+
+Scene read_scene(const std::string& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file);
+  if (!in)
+    throw InputError("cannot open scene file '" + file + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  Scene scene = read_scene_impl(text.str(), file, overrides);
+  scene.name = file_stem(file);
+  scene.source_file = file;
+  return scene;
+}
+
+Scene read_scene_from_string(const std::string& prm_text, const std::vector<std::string>& overrides,
+                             const std::string& name) {
+  Scene scene = read_scene_impl(prm_text, name, overrides);
+  scene.name = name;
+  return scene;
+}
+
+void validate_scene(const Scene& scene) {
+  auto require = [](bool ok, const std::string& message) {
+    if (!ok)
+      throw InputError(message);
+  };
+  const auto& d = scene.domain;
+  require(d.length > 0, "Domain/length must be > 0 m");
+  require(d.height > 0, "Domain/height must be > 0 m");
+  require(scene.fluid.density > 0, "Fluid/density must be > 0 kg/m^3");
+  require(scene.fluid.viscosity > 0, "Fluid/viscosity must be > 0 Pa s");
+  require(scene.flow.shear_rate_amplitude > 0, "Flow/shear rate amplitude must be > 0 1/s");
+  require(scene.flow.angular_frequency > 0, "Flow/angular frequency must be > 0 rad/s");
+  if (scene.flow.mode == FlowMode::saos)
+    require(scene.flow.strain_amplitude() <= 10.0,
+            "Flow/shear rate amplitude / Flow/angular frequency = strain amplitude " +
+                std::to_string(scene.flow.strain_amplitude()) + " is out of range (0, 10]");
+
+  const auto& p = scene.particles;
+  require(p.radius > 0, "Particles/radius must be > 0 m");
+  require(p.susceptibility.size() == 1 || p.susceptibility.size() == p.count(),
+          "Particles/susceptibility: give one value or one per cylinder (" +
+              std::to_string(p.count()) + ")");
+  for (double chi : p.susceptibility)
+    require(chi > -1.0, "Particles/susceptibility must be > -1 (mu = (1 + chi) mu0 > 0), got " +
+                            std::to_string(chi));
+  for (std::size_t i = 0; i < p.count(); ++i) {
+    const auto& c = p.centers[i];
+    const std::string which = "Particles/centers: cylinder " + std::to_string(i + 1);
+    if (d.type == DomainType::channel) {
+      require(c[1] - p.radius > 0 && c[1] + p.radius < d.height,
+              which + " crosses a channel wall (y - a <= 0 or y + a >= H)");
+      require(c[0] >= 0 && c[0] < d.length, which + " lies outside 0 <= x < Domain/length");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      double dx = c[0] - p.centers[j][0];
+      if (d.type == DomainType::channel)
+        dx -= d.length * std::round(dx / d.length);
+      const double dy = c[1] - p.centers[j][1];
+      require(std::hypot(dx, dy) > 2.0 * p.radius,
+              "Particles/centers: cylinders " + std::to_string(j + 1) + " and " +
+                  std::to_string(i + 1) + " overlap (centre distance <= 2 a)");
+    }
+  }
+
+  const auto& m = scene.magnetics;
+  require(m.applied_field >= 0, "Magnetics/applied field must be >= 0 A/m");
+  require(m.vacuum_permeability > 0, "Magnetics/vacuum permeability must be > 0 H/m");
+
+  const auto& s = scene.sph;
+  require(s.particles_per_radius > 0, "SPH/particles per radius must be > 0");
+  require(s.particle_spacing >= 0, "SPH/particle spacing must be >= 0 m (0 = from particles per radius)");
+  require(s.smoothing_length_factor >= 1.0 && s.smoothing_length_factor <= 2.0,
+          "SPH/smoothing length factor must lie in [1, 2]");
+  require(s.density_variation > 0 && s.density_variation <= 0.1,
+          "SPH/density variation must lie in (0, 0.1]");
+  require(s.speed_of_sound >= 0, "SPH/speed of sound must be >= 0 m/s (0 = automatic)");
+  require(s.background_pressure >= 0, "SPH/background pressure must be >= 0");
+  require(s.cfl_number > 0 && s.cfl_number <= 1, "SPH/CFL number must lie in (0, 1]");
+  require(s.viscous_time_step_factor > 0 && s.viscous_time_step_factor <= 0.5,
+          "SPH/viscous time step factor must lie in (0, 0.5]");
+  require(s.threads >= 0, "SPH/threads must be >= 0");
+  const double dp = scene.particle_spacing();
+  if (d.type == DomainType::channel) {
+    require(d.height / dp >= 8, "SPH/particle spacing: the channel needs at least 8 particles across "
+                                "its height (H/dp = " + std::to_string(d.height / dp) + ")");
+    const double support = (s.kernel == KernelKind::wendland_c2 ? 2.0 : 3.0) *
+                           s.smoothing_length_factor * dp;
+    require(d.length >= 3.0 * support,
+            "Domain/length must be at least three kernel supports (" + std::to_string(3 * support) +
+                " m) for the periodic neighbour search");
+  }
+
+  require(scene.time.periods > 0, "Time/periods must be > 0");
+  require(scene.time.end_strain > 0, "Time/end strain must be > 0");
+  require(scene.time.end_time >= 0, "Time/end time must be >= 0 s");
+  require(scene.time.max_steps >= 0, "Time/max steps must be >= 0");
+  require(scene.rheology.analysis_periods > 0, "Rheology/analysis periods must be > 0");
+  if (scene.flow.mode == FlowMode::saos && scene.time.end_time == 0)
+    require(scene.rheology.analysis_periods <= scene.time.periods,
+            "Rheology/analysis periods must not exceed Time/periods");
+  require(scene.rheology.steady_window_strain > 0, "Rheology/steady window strain must be > 0");
+  require(scene.rheology.steady_tolerance > 0, "Rheology/steady tolerance must be > 0");
+  require(scene.output.snapshot_interval >= 0, "Output/snapshot interval must be >= 0 s");
+  require(scene.output.stress_samples_per_period >= 8,
+          "Output/stress samples per period must be >= 8");
+  require(scene.output.progress_interval >= 0, "Output/progress interval must be >= 0 s");
+}
+
+} // namespace magchain

@@ -1,0 +1,147 @@
+// A scene: everything one run needs, read from a deal.II ParameterHandler .prm file
+// (plus --set overrides), validated, in SI units. Dimensionless numbers are derived
+// here (Re, Re_p, Mn, ...) so that every command prints the same values.
+#pragma once
+
+#include "input_error.h"
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace dealii {
+class ParameterHandler;
+}
+
+namespace magchain {
+
+enum class DomainType { channel, free_space };
+enum class FlowMode { saos, steady, rest };
+enum class InitialVelocity { rest, linear_shear };
+enum class MagneticSolverKind { fe, sph, none };
+enum class KernelKind { wendland_c2, quintic_spline };
+enum class ViscosityTreatment { explicit_, implicit_ };
+
+struct DomainSettings {
+  DomainType type = DomainType::channel;
+  double length = 0.01;  // L [m], periodic direction x
+  double height = 0.025; // H [m], walls at y = 0 and y = H
+};
+
+struct FluidSettings {
+  double density = 1000.0; // rho [kg/m^3]
+  double viscosity = 1.0;  // eta0 [Pa s]
+};
+
+struct FlowSettings {
+  FlowMode mode = FlowMode::saos;
+  double shear_rate_amplitude = 0.8;        // gdot0 = 2 U0 / H [1/s]
+  double angular_frequency = 2.0 * 3.14159265358979323846; // omega [rad/s]
+  InitialVelocity initial_velocity = InitialVelocity::linear_shear;
+
+  double wall_speed(double height) const { return 0.5 * shear_rate_amplitude * height; }
+  double strain_amplitude() const { return shear_rate_amplitude / angular_frequency; }
+};
+
+struct ParticleSettings {
+  double radius = 0.00125;                  // a [m]
+  std::vector<double> susceptibility;       // chi per cylinder (one value broadcast)
+  std::vector<std::array<double, 2>> centers; // cylinder centres [m]
+  std::size_t count() const { return centers.size(); }
+};
+
+struct MagneticSettings {
+  MagneticSolverKind solver = MagneticSolverKind::none;
+  double applied_field = 0.0;                 // H0 [A/m], along y
+  double vacuum_permeability = 4.0e-7 * 3.14159265358979323846; // mu0 [H/m]
+  double mason_number = 0.0;                  // if > 0, H0 is derived from it (eq. 8)
+  std::string wall_condition = "dirichlet";   // phi = 0 at y = 0, H0 H at y = H
+};
+
+struct SPHSettings {
+  double particles_per_radius = 18.75; // a/dp, used when particle spacing = 0
+  double particle_spacing = 0.0;       // dp [m]; 0 = radius / particles per radius
+  double smoothing_length_factor = 1.3; // h/dp
+  KernelKind kernel = KernelKind::wendland_c2;
+  double density_variation = 0.01;  // delta: speed of sound chosen so |drho/rho| ~ delta
+  double speed_of_sound = 0.0;      // c [m/s]; 0 = chosen from the flow (Morris et al. 1997)
+  double background_pressure = 0.0; // p_b as a fraction of rho c^2
+  double cfl_number = 0.25;
+  double viscous_time_step_factor = 0.125; // dt <= factor h^2 / nu
+  ViscosityTreatment viscosity = ViscosityTreatment::explicit_;
+  int threads = 0; // 0 = all cores
+};
+
+struct TimeSettings {
+  double periods = 3.0;     // SAOS: simulated oscillation periods
+  double end_strain = 5.0;  // steady: simulated strain gdot0 t
+  double end_time = 0.0;    // [s]; overrides periods / end strain when > 0
+  long max_steps = 0;       // 0 = unlimited
+};
+
+struct RheologySettings {
+  double analysis_periods = 1.0;  // SAOS: fit the last K periods
+  double steady_window_strain = 0.5; // steady: sigma* averaged over this strain window
+  double steady_tolerance = 1e-3;    // relative change of sigma* between windows
+};
+
+struct OutputSettings {
+  std::string directory;             // empty = output/<case name>
+  double snapshot_interval = 0.0;    // [s]; 0 = first and last state only
+  int stress_samples_per_period = 400; // SAOS sampling of stress.csv
+  double progress_interval = 0.0;    // [s] wall time between progress lines; 0 = auto
+};
+
+/// Dimensionless groups of the scene (section 2.3 of the paper).
+struct DimensionlessNumbers {
+  double reynolds = 0;          // Re   = rho gdot0 H^2 / eta0
+  double particle_reynolds = 0; // Re_p = rho gdot0 a^2 / eta0
+  double mason = 0;             // Mn   = gdot0 eta0 / (mu0 bhat^2 H0^2); inf without field
+  double mason_frequency = 0;   // Mn*  = omega eta0 / (mu0 bhat^2 H0^2)
+  double strain_amplitude = 0;  // gamma0 = gdot0 / omega
+  double blockage = 0;          // N 2a / H
+};
+
+struct Scene {
+  std::string name;        // case file stem
+  std::string source_file; // the .prm it came from
+  DomainSettings domain;
+  FluidSettings fluid;
+  FlowSettings flow;
+  ParticleSettings particles;
+  MagneticSettings magnetics;
+  SPHSettings sph;
+  TimeSettings time;
+  RheologySettings rheology;
+  OutputSettings output;
+
+  double particle_spacing() const {
+    return sph.particle_spacing > 0 ? sph.particle_spacing
+                                    : particles.radius / sph.particles_per_radius;
+  }
+  double kinematic_viscosity() const { return fluid.viscosity / fluid.density; }
+  DimensionlessNumbers dimensionless() const;
+  /// Effective polarisation bhat = chi/(3 + chi) of the paper (eq. 8), first cylinder.
+  double effective_polarization() const;
+  /// H0 [A/m] for the requested Mason number (eq. 8 solved for H0).
+  double applied_field_for_mason(double mason) const;
+  double end_time() const;
+};
+
+/// Declares every scene parameter with its default and documentation.
+void declare_scene_parameters(dealii::ParameterHandler& prm);
+
+/// Reads `file`, applies `overrides` ("Section/param=value"), validates and returns the
+/// scene. Any problem throws InputError with a one-line message naming the parameter.
+Scene read_scene(const std::string& file, const std::vector<std::string>& overrides = {});
+
+/// Same, from the text of a .prm file (tests and generated cases).
+Scene read_scene_from_string(const std::string& prm_text,
+                             const std::vector<std::string>& overrides = {},
+                             const std::string& name = "scene");
+
+/// Throws InputError unless the scene is physically and numerically sensible.
+void validate_scene(const Scene& scene);
+
+} // namespace magchain

@@ -1,0 +1,22 @@
+# One GoogleTest executable per layer; each test file asserts physics or a contract.
+include(GoogleTest)
+
+function(magchain_test_executable name directory)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${directory}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE MAGCHAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                            MAGCHAIN_BINARY="$<TARGET_FILE:magchain>")
+  if(NOT "${directory}" STREQUAL "sph")
+    deal_ii_setup_target(${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+magchain_test_executable(test_sph sph magchain_sph)
+magchain_test_executable(test_core core magchain_core magchain_reference)
+magchain_test_executable(test_fem fem magchain_core magchain_reference)
+magchain_test_executable(test_reference reference magchain_reference)

@@ -1,0 +1,73 @@
+#include "src/scene.h"
+#include "src/units.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace magchain;
+
+TEST(Units, ConvertsToSI) {
+  EXPECT_DOUBLE_EQ(parse_quantity("25 mm", Dimension::length, "p"), 0.025);
+  EXPECT_DOUBLE_EQ(parse_quantity("2 pi", Dimension::angular_frequency, "p"), 2 * M_PI);
+  EXPECT_DOUBLE_EQ(parse_quantity("0.4/pi", Dimension::dimensionless, "p"), 0.4 / M_PI);
+  EXPECT_DOUBLE_EQ(parse_quantity("1e-3 Pa s", Dimension::dynamic_viscosity, "p"), 1e-3);
+  EXPECT_DOUBLE_EQ(parse_quantity("0.8 1/s", Dimension::strain_rate, "p"), 0.8);
+  EXPECT_DOUBLE_EQ(parse_quantity("4e-7 pi", Dimension::permeability, "p"), 4e-7 * M_PI);
+}
+
+TEST(Units, RejectsWrongUnitNamingTheParameter) {
+  try {
+    parse_quantity("1 m", Dimension::dynamic_viscosity, "Fluid/viscosity");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Fluid/viscosity"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("Pa s"), std::string::npos);
+  }
+  EXPECT_THROW(parse_quantity("abc", Dimension::length, "Domain/height"), InputError);
+}
+
+TEST(Scene, DefaultsAndDimensionlessNumbers) {
+  const Scene scene = read_scene_from_string("", {"Fluid/Reynolds number=0.5"});
+  EXPECT_NEAR(scene.dimensionless().reynolds, 0.5, 1e-12);
+  EXPECT_NEAR(scene.flow.strain_amplitude(), 0.4 / M_PI, 1e-14);
+  EXPECT_TRUE(std::isinf(scene.dimensionless().mason));
+}
+
+TEST(Scene, MasonNumberSetsAppliedField) {
+  const Scene scene = read_scene_from_string(
+      "subsection Particles\n set centers = 0.005, 0.0125\n set susceptibility = 1\nend\n",
+      {"Magnetics/Mason number=0.16"});
+  EXPECT_NEAR(scene.dimensionless().mason, 0.16, 1e-12);
+}
+
+namespace {
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    read_scene_from_string(text, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST(Scene, BadInputNamesTheParameter) {
+  EXPECT_NE(error_of("", {"Fluid/viscosity=-1"}).find("Fluid/viscosity"), std::string::npos);
+  EXPECT_NE(error_of("", {"Fluid/density=0"}).find("Fluid/density"), std::string::npos);
+  EXPECT_NE(error_of("", {"Fluid/viscosty=1"}).find("Fluid/viscosty"), std::string::npos);
+  EXPECT_NE(error_of("subsection Fluid\n set viscosty = 1\nend\n").find("viscosty"), std::string::npos);
+  EXPECT_NE(error_of("", {"SPH/particle spacing=-1"}).find("SPH/particle spacing"), std::string::npos);
+  EXPECT_NE(error_of("", {"Flow/angular frequency=0"}).find("Flow/angular frequency"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"Particles/centers=0.005,0.0125", "Particles/susceptibility=-1"})
+                .find("Particles/susceptibility"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"Particles/centers=0.005,0.0125; 0.005,0.0130"}).find("overlap"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"Particles/centers=0.005,0.0005"}).find("wall"), std::string::npos);
+  EXPECT_NE(error_of("", {"Particles/centers=0.02,0.0125"}).find("outside"), std::string::npos);
+  EXPECT_NE(error_of("", {"Domain/height=3 Pa"}).find("Domain/height"), std::string::npos);
+  // Every message is one line.
+  EXPECT_EQ(error_of("subsection Fluid\n set viscosty = 1\nend\n").find('\n'), std::string::npos);
+}

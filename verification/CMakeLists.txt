@@ -1,0 +1,21 @@
+# verification/: independent reference solutions (reference/), study drivers (studies/,
+# one file per `./magchain verify NAME`), and benchmarks (bench/).
+file(GLOB MAGCHAIN_REFERENCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+add_library(magchain_reference STATIC ${MAGCHAIN_REFERENCE_SOURCES})
+target_include_directories(magchain_reference PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(magchain_reference PUBLIC Eigen3::Eigen)
+target_compile_options(magchain_reference PRIVATE -O2)
+
+file(GLOB MAGCHAIN_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cpp)
+add_executable(magchain-verify main.cpp ${MAGCHAIN_STUDY_SOURCES})
+target_link_libraries(magchain-verify magchain_core magchain_reference)
+deal_ii_setup_target(magchain-verify)
+
+if(benchmark_FOUND)
+  file(GLOB MAGCHAIN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(MAGCHAIN_BENCH_SOURCES)
+    add_executable(magchain-bench ${MAGCHAIN_BENCH_SOURCES})
+    target_link_libraries(magchain-bench magchain_core magchain_reference benchmark::benchmark)
+    deal_ii_setup_target(magchain-bench)
+  endif()
+endif()
