@@ -177,6 +177,9 @@ Scene parse_scene(ParameterHandler& prm) {
   scene.magnetics.mason_number =
       quantity(prm, "Magnetics", "Mason number", Dimension::dimensionless);
   scene.magnetics.wall_condition = prm.get("wall condition");
+  prm.enter_subsection("FE");
+  scene.fe = parse_fe_parameters(prm);
+  prm.leave_subsection();
   prm.leave_subsection();
 
   prm.enter_subsection("SPH");
@@ -351,6 +354,9 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "If > 0: Mn = gdot0 eta0 / (mu0 bhat^2 H0^2) sets H0 (eq. 8)");
   prm.declare_entry("wall condition", "dirichlet", Selection("dirichlet"),
                     "Channel walls: phi = 0 at y = 0 and phi = H0 H at y = H");
+  prm.enter_subsection("FE");
+  declare_fe_parameters(prm);
+  prm.leave_subsection();
   prm.leave_subsection();
 
   prm.enter_subsection("SPH");

@@ -3,6 +3,7 @@
 // here (Re, Re_p, Mn, ...) so that every command prints the same values.
 #pragma once
 
+#include "fe_settings.h"
 #include "input_error.h"
 
 #include <array>
@@ -111,6 +112,7 @@ struct Scene {
   FlowSettings flow;
   ParticleSettings particles;
   MagneticSettings magnetics;
+  FESettings fe; // Magnetics/FE
   SPHSettings sph;
   TimeSettings time;
   RheologySettings rheology;
