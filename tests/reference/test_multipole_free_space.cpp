@@ -446,6 +446,9 @@ TEST(Api, RejectsInvalidInput) {
                std::invalid_argument);
   EXPECT_THROW(free_space_loads({{0, 0, -1.5}}, radius, applied_field, vacuum_permeability),
                std::invalid_argument);
+  // No applied field: no magnetisation, no force, no iteration.
+  const auto unmagnetised = free_space_loads(pair(2.1, true, 1000), radius, 0, vacuum_permeability);
+  EXPECT_EQ(unmagnetised[1].force_y, 0);
   MultipoleOptions negative;
   negative.order = -3;
   EXPECT_THROW(free_space_loads({{0, 0, 1}}, radius, applied_field, vacuum_permeability, negative),

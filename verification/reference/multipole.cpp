@@ -143,6 +143,11 @@ FreeSpaceMultipoleSolution::converged(const std::vector<MultipoleCylinder>& cyli
     return FreeSpaceMultipoleSolution(cylinders, radius, applied_field, options.order);
   if (!(options.tolerance > 0))
     throw std::invalid_argument("multipole: tolerance must be positive");
+  if (applied_field == 0) { // no field: phi = 0, nothing to converge
+    FreeSpaceMultipoleSolution trivial(cylinders, radius, applied_field, 1);
+    trivial.last_force_change_ = 0;
+    return trivial;
+  }
 
   // Order sequence 8, 12, 18, 27, ... (factor 1.5); forces compared in units mu0 H0^2 a.
   constexpr int first_order = 8;
@@ -170,6 +175,8 @@ FreeSpaceMultipoleSolution::converged(const std::vector<MultipoleCylinder>& cyli
       change = std::max(change, std::hypot(current_loads[k].force_x - previous_loads[k].force_x,
                                            current_loads[k].force_y - previous_loads[k].force_y));
     change /= std::max(max_force(current_loads), force_floor);
+    if (!std::isfinite(change))
+      throw std::runtime_error("multipole: non-finite forces (check the inputs)");
     // Converged, or at the round-off plateau (change no longer decreasing, already tiny).
     const bool round_off_plateau =
         change < 1e3 * options.tolerance && change > 0.5 * previous_change;

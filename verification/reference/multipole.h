@@ -41,6 +41,7 @@ std::vector<MultipoleLoad> free_space_loads(const std::vector<MultipoleCylinder>
                                             double radius, double applied_field, double mu0,
                                             const MultipoleOptions& = {});
 // Field H = grad(phi) at a point (inside or outside the cylinders), same configuration.
+// Each call solves the configuration; for many points use FreeSpaceMultipoleSolution below.
 std::array<double, 2> free_space_field(const std::vector<MultipoleCylinder>& cylinders,
                                        double radius, double applied_field, double x, double y,
                                        const MultipoleOptions& = {});
@@ -117,10 +118,12 @@ private:
 // Square array, full result: effective permeability, the order used and the last change.
 struct SquareArrayResult {
   double effective_permeability = 1;
-  int order = 0;             // largest (odd) multipole order kept
-  double last_change = -1;   // relative change at the last order increase (automatic mode)
-  double dipole_coefficient; // Im c_1 / (H_ext a), the dimensionless dipole strength
+  int order = 0;                 // largest (odd) multipole order kept
+  double last_change = -1;       // relative change at the last order increase (automatic mode)
+  double dipole_coefficient = 0; // Im c_1 / (H_ext a), the dimensionless dipole strength
 };
+// options.order > 0 keeps the odd multipoles n = 1, 3, ..., order (an even order is rounded up);
+// 0 grows the order until mu_eff changes by at most options.tolerance (relative).
 SquareArrayResult square_array_solve(double beta, double area_fraction,
                                      const MultipoleOptions& = {});
 
