@@ -11,10 +11,23 @@ class ParameterHandler;
 namespace magchain {
 
 struct FESettings {
-  unsigned int degree = 2;           // FE_Q degree
-  unsigned int refinement_cycles = 3; // adaptive refinement cycles after the initial mesh
+  unsigned int degree = 2;              // FE_Q degree
+  unsigned int mapping_degree = 0;      // MappingQ degree; 0 = degree + 1
+  unsigned int refinement_cycles = 0;   // adaptive (flux-jump) cycles after the initial mesh
+  double refine_fraction = 0.3;         // fixed-fraction marking
   std::string linear_solver = "cg-amg"; // cg-amg | direct
-  double free_space_radius = 200.0;  // free space: outer boundary half-width in cylinder radii
+  double solver_tolerance = 1e-12;      // CG, relative to |rhs|
+  double free_space_radius = 200.0;     // free space: outer circle radius in cylinder radii
+  std::string free_space_boundary = "dipole robin"; // dipole robin | dirichlet
+  double cylinder_mesh_size = 0.2;      // cell size on the circles [radii]
+  double gap_cells = 3.0;               // cells across a narrow gap
+  double mesh_grading = 0.35;           // size growth per unit distance
+  double max_mesh_size = 2.0;           // channel: largest cell [radii]
+  double cutoff_width = 1.0;            // volume force: cut-off shell width [radii]
+  std::string force_formula = "volume"; // volume | surface
+  bool reuse_mesh = true;               // move the mesh with the cylinders when possible
+  double reuse_strain = 0.2;            // ... while gaps changed by less than this
+  std::string vtu_directory;            // empty: no VTU output
 };
 
 /// Declares the entries of the current subsection (called inside "Magnetics/FE").

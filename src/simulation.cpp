@@ -1,7 +1,290 @@
 #include "simulation.h"
 
-#include <stdexcept>
+#include "channel_flow.h"
+#include "output.h"
+#include "progress.h"
+
+#include <deal.II/base/timer.h>
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
 
 namespace magchain {
-int run_simulation(const Scene&) { throw std::runtime_error("run: not implemented yet"); }
+
+namespace {
+
+std::string output_directory(const Scene& scene) {
+  return scene.output.directory.empty() ? "output/" + scene.name : scene.output.directory;
+}
+
+const char* mode_name(FlowMode mode) {
+  return mode == FlowMode::saos ? "saos" : mode == FlowMode::steady ? "steady" : "rest";
+}
+
+// Mean fluid velocity u_x per lattice row (the 1D profile of a shear flow).
+void velocity_profile(const sph::ParticleArrays& p, const sph::LatticeInfo& lattice,
+                      std::vector<double>& y, std::vector<double>& u) {
+  const int rows = lattice.cells_y;
+  std::vector<double> sum(rows, 0.0);
+  std::vector<int> count(rows, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fluid(i))
+      continue;
+    const int row = static_cast<int>(std::floor(p.y[i] / lattice.spacing_y));
+    if (row < 0 || row >= rows)
+      continue;
+    sum[row] += p.velocity_x[i];
+    ++count[row];
+  }
+  y.resize(rows);
+  u.resize(rows);
+  for (int r = 0; r < rows; ++r) {
+    y[r] = (r + 0.5) * lattice.spacing_y;
+    u[r] = count[r] ? sum[r] / count[r] : 0.0;
+  }
+}
+
+JsonObject dimensionless_json(const DimensionlessNumbers& d) {
+  JsonObject o;
+  o.set("Re", d.reynolds).set("Re_p", d.particle_reynolds).set("Mn", d.mason);
+  o.set("Mn_star", d.mason_frequency).set("gamma0", d.strain_amplitude).set("blockage", d.blockage);
+  return o;
+}
+
+} // namespace
+
+RunResult simulate(const Scene& scene, const RunOptions& options) {
+  if (scene.domain.type != DomainType::channel)
+    throw InputError("Domain/type: `magchain run` simulates the channel; free space is for "
+                     "`magchain forces`");
+  if (scene.particles.count() > 0)
+    throw InputError("Particles/centers: suspended cylinders need the rigid-body coupling, which "
+                     "this build does not have yet; use `magchain forces` for their magnetics");
+  if (scene.sph.viscosity == ViscosityTreatment::implicit_)
+    throw InputError("SPH/viscosity = implicit is not available in this build (use explicit)");
+  if (scene.sph.threads > 0)
+    omp_set_num_threads(scene.sph.threads);
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunResult result;
+  std::ostream& log = std::cerr;
+  dealii::TimerOutput timer(log, options.print ? dealii::TimerOutput::summary : dealii::TimerOutput::never,
+                            dealii::TimerOutput::wall_times);
+
+  ChannelFlow flow;
+  {
+    dealii::TimerOutput::Scope scope(timer, "setup");
+    flow = build_channel_flow(scene);
+  }
+  sph::WCSPHSolver& solver = *flow.solver;
+  const double dt = flow.time_step;
+  const double end_time = scene.end_time();
+  long total_steps = static_cast<long>(std::ceil(end_time / dt - 1e-9));
+  if (scene.time.max_steps > 0)
+    total_steps = std::min(total_steps, scene.time.max_steps);
+  result.particles = solver.particles().size();
+  result.fluid_particles = solver.fluid_count();
+  result.time_step = dt;
+  result.speed_of_sound = flow.speed_of_sound;
+  result.end_time = end_time;
+
+  const DimensionlessNumbers numbers = scene.dimensionless();
+  const std::string directory = output_directory(scene);
+  if (options.print) {
+    log << "magchain run " << scene.name << ": " << mode_name(scene.flow.mode) << ", H = "
+        << scene.domain.height << " m, L = " << scene.domain.length << " m, dp = " << flow.spacing
+        << " m (H/dp = " << flow.lattice.cells_y << ")\n"
+        << "  Re = " << numbers.reynolds << ", Re_p = " << numbers.particle_reynolds
+        << ", Mn = " << numbers.mason << ", gamma0 = " << numbers.strain_amplitude << "\n"
+        << "  particles: " << result.particles << " (" << result.fluid_particles << " fluid), c = "
+        << flow.speed_of_sound << " m/s, dt = " << dt << " s, steps = " << total_steps
+        << ", threads = " << omp_get_max_threads() << "\n";
+  }
+
+  std::unique_ptr<ParticleSnapshotWriter> snapshots;
+  std::ofstream stress_csv;
+  if (options.write_files) {
+    std::filesystem::create_directories(directory);
+    snapshots = std::make_unique<ParticleSnapshotWriter>(directory);
+    stress_csv.open(directory + "/stress.csv");
+    stress_csv << "t,strain,strain_rate,sigma_bottom,sigma_top\n" << std::setprecision(10);
+  }
+
+  // Stress rows are averages over bins of fixed duration (boxcar: attenuates the
+  // fundamental by sinc(pi / samples), < 1e-4 for 400 samples per period).
+  const double bin_duration =
+      scene.flow.mode == FlowMode::saos
+          ? 2.0 * M_PI / scene.flow.angular_frequency / scene.output.stress_samples_per_period
+          : 1.0 / (scene.flow.shear_rate_amplitude * scene.output.stress_samples_per_period);
+  const long steps_per_bin = std::max(1L, std::lround(bin_duration / dt));
+  double bin_time = 0, bin_bottom = 0, bin_top = 0;
+  long bin_count = 0;
+  const long steps_per_snapshot =
+      scene.output.snapshot_interval > 0
+          ? std::max(1L, std::lround(scene.output.snapshot_interval / dt))
+          : 0;
+  std::size_t next_profile = 0;
+
+  std::vector<sph::RigidMotion> motions;
+  std::vector<sph::RigidDisplacement> displacements;
+  ProgressReporter progress(total_steps * dt, scene.output.progress_interval);
+  long step = 0;
+  for (; step < total_steps; ++step) {
+    const double t = step * dt;
+    flow.wall_motions(t, motions);
+    sph::StepProblem problem;
+    {
+      dealii::TimerOutput::Scope scope(timer, "SPH fluid: rates");
+      problem = solver.evaluate(motions);
+    }
+    if (problem.ok) {
+      // Observers at t_n (the state the rates were evaluated at).
+      double sigma_bottom, sigma_top;
+      wall_shear_stress(solver.body_loads(), scene.domain.length, sigma_bottom, sigma_top);
+      bin_time += t;
+      bin_bottom += sigma_bottom;
+      bin_top += sigma_top;
+      ++bin_count;
+      if (bin_count == steps_per_bin) {
+        const double tb = bin_time / bin_count;
+        result.time.push_back(tb);
+        result.strain.push_back(flow.walls.strain(tb));
+        result.strain_rate.push_back(flow.walls.strain_rate(tb));
+        result.sigma_bottom.push_back(bin_bottom / bin_count);
+        result.sigma_top.push_back(bin_top / bin_count);
+        if (stress_csv)
+          stress_csv << tb << ',' << result.strain.back() << ',' << result.strain_rate.back() << ','
+                     << result.sigma_bottom.back() << ',' << result.sigma_top.back() << '\n';
+        bin_time = bin_bottom = bin_top = 0;
+        bin_count = 0;
+        if (scene.flow.mode == FlowMode::steady) {
+          std::vector<double> mean(result.sigma_bottom.size());
+          for (std::size_t k = 0; k < mean.size(); ++k)
+            mean[k] = 0.5 * (result.sigma_bottom[k] + result.sigma_top[k]);
+          result.steady = steady_shear(result.strain, mean, scene.flow.shear_rate_amplitude,
+                                       scene.fluid.viscosity, scene.rheology.steady_window_strain,
+                                       scene.rheology.steady_tolerance);
+        }
+      }
+      if (options.profiles && next_profile < options.profile_times.size() &&
+          t + 0.5 * dt >= options.profile_times[next_profile]) {
+        std::vector<double> y, u;
+        velocity_profile(solver.particles(), flow.lattice, y, u);
+        options.profiles->push_back(u);
+        result.profile_y = y;
+        ++next_profile;
+      }
+      if (snapshots && (step == 0 || (steps_per_snapshot > 0 && step % steps_per_snapshot == 0))) {
+        dealii::TimerOutput::Scope scope(timer, "output");
+        snapshots->write(solver.particles(), t);
+      }
+      dealii::TimerOutput::Scope scope(timer, "SPH fluid: advance");
+      flow.wall_displacements(t, dt, displacements);
+      problem = solver.advance(dt, displacements, motions);
+    }
+    if (!problem.ok) {
+      std::ostringstream message;
+      message << "unstable at t = " << t << " s (step " << step << "): " << problem.message;
+      result.failure = message.str();
+      break;
+    }
+    if (options.print)
+      progress.update(step, t);
+    if (scene.flow.mode == FlowMode::steady && result.steady.settled) {
+      ++step;
+      break;
+    }
+  }
+  result.steps = step;
+  result.completed = result.failure.empty();
+  const double t_final = step * dt;
+  if (options.print)
+    progress.finish(step, t_final);
+
+  // Final state: velocity profile and last snapshot.
+  velocity_profile(solver.particles(), flow.lattice, result.profile_y, result.profile_u);
+  if (snapshots) {
+    dealii::TimerOutput::Scope scope(timer, "output");
+    snapshots->write(solver.particles(), t_final);
+  }
+
+  // Rheology from the mean of both walls (they carry the same stress by symmetry).
+  std::vector<double> sigma(result.time.size());
+  for (std::size_t k = 0; k < sigma.size(); ++k)
+    sigma[k] = 0.5 * (result.sigma_bottom[k] + result.sigma_top[k]);
+  JsonObject summary;
+  summary.set("case", scene.name).set("source", scene.source_file).set("mode", mode_name(scene.flow.mode));
+  summary.set("status", result.completed ? std::string("completed") : "unstable");
+  if (!result.completed)
+    summary.set("failure", result.failure);
+  summary.set("dimensionless", dimensionless_json(numbers));
+  summary.set("particles", static_cast<long>(result.particles));
+  summary.set("fluid_particles", static_cast<long>(result.fluid_particles));
+  summary.set("particle_spacing", flow.spacing).set("H_over_dp", static_cast<long>(flow.lattice.cells_y));
+  summary.set("speed_of_sound", flow.speed_of_sound).set("time_step", dt);
+  summary.set("steps", result.steps).set("simulated_time", t_final);
+  if (scene.flow.mode == FlowMode::saos) {
+    const double period = 2.0 * M_PI / scene.flow.angular_frequency;
+    const double analysis_end = std::floor(t_final / period + 1e-9) * period;
+    const double analysis_begin = analysis_end - scene.rheology.analysis_periods * period;
+    if (analysis_begin >= -1e-12 && !sigma.empty()) {
+      result.fit = fit_harmonics(result.time, sigma, scene.flow.angular_frequency, analysis_begin,
+                                 analysis_end);
+      result.rheology = oscillatory_rheology(result.fit, scene.flow.strain_amplitude(),
+                                             scene.flow.angular_frequency);
+      const auto& r = result.rheology;
+      const double eta_w = scene.fluid.viscosity * scene.flow.angular_frequency;
+      summary.set("analysis_window", std::vector<double>{analysis_begin, analysis_end});
+      summary.set("G_abs", r.modulus).set("G_abs_norm", r.modulus / eta_w);
+      summary.set("psi_deg", r.phase_angle_deg);
+      summary.set("G_storage", r.storage_modulus).set("G_loss", r.loss_modulus);
+      summary.set("eta_dynamic", r.dynamic_viscosity).set("eta_out_of_phase", r.out_of_phase_viscosity);
+      JsonObject harmonics;
+      harmonics.set("sigma1_sin", result.fit.sine[0]).set("sigma1_cos", result.fit.cosine[0]);
+      harmonics.set("third_ratio", r.third_harmonic_ratio).set("fifth_ratio", r.fifth_harmonic_ratio);
+      harmonics.set("mean", result.fit.mean).set("residual_rms", result.fit.residual_rms);
+      summary.set("harmonics", harmonics);
+      summary.set("lissajous", "stress.csv: strain vs sigma (elastic), strain_rate vs sigma (viscous)");
+    } else {
+      summary.set("G_abs", std::nan("")).set("psi_deg", std::nan(""));
+      summary.set("note", "shorter than Rheology/analysis periods: no harmonic analysis");
+    }
+  } else if (scene.flow.mode == FlowMode::steady) {
+    summary.set("sigma_star", result.steady.sigma_star);
+    summary.set("sigma_star_previous_window", result.steady.previous_window);
+    summary.set("steady_state_reached", result.steady.settled);
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.set("wall_time_s", result.wall_time_s);
+  summary.set("particle_steps_per_second",
+              result.wall_time_s > 0 ? result.particles * double(result.steps) / result.wall_time_s : 0.0);
+  if (options.write_files) {
+    summary.write(directory + "/summary.json");
+    if (options.print)
+      log << "wrote " << directory << "/{summary.json, stress.csv, particles.h5, particles.xmf}\n";
+  }
+  return result;
+}
+
+int run_simulation(const Scene& scene) {
+  const RunResult result = simulate(scene);
+  if (!result.completed) {
+    std::cerr << "magchain: run stopped: " << result.failure << "\n";
+    return 3;
+  }
+  if (scene.flow.mode == FlowMode::saos)
+    std::cerr << "|G*| = " << result.rheology.modulus << " Pa, Psi = " << result.rheology.phase_angle_deg
+              << " deg\n";
+  return 0;
+}
+
 } // namespace magchain

@@ -1,14 +1,49 @@
 // The coupled run: SPH fluid in the sheared channel (+ cylinders and magnetics as the
 // scene asks), observers, rheology, outputs. One call of run_simulation() is one
-// `magchain run`.
+// `magchain run`; simulate() is the same for drivers that want the numbers back.
 #pragma once
 
+#include "rheology.h"
 #include "scene.h"
+
+#include <string>
+#include <vector>
 
 namespace magchain {
 
-/// Runs the scene, writes summary.json, stress.csv and snapshots into the scene's
-/// output directory; returns the process exit code (0, or 3 if the run went unstable).
+struct RunResult {
+  bool completed = false;     // reached the end time (or the steady state)
+  std::string failure;        // why it stopped early (instability), empty otherwise
+  long steps = 0;
+  std::size_t particles = 0;
+  std::size_t fluid_particles = 0;
+  double time_step = 0;
+  double speed_of_sound = 0;
+  double end_time = 0;
+  double wall_time_s = 0;
+  // stress.csv columns
+  std::vector<double> time, strain, strain_rate, sigma_bottom, sigma_top;
+  // SAOS
+  OscillatoryRheology rheology;       // from the mean of bottom and top wall stresses
+  HarmonicFit fit;
+  // steady
+  SteadyShearResult steady;
+  // velocity profile u(y) at the end (fluid, binned by lattice row)
+  std::vector<double> profile_y, profile_u;
+};
+
+struct RunOptions {
+  bool write_files = true;    // summary.json, stress.csv, snapshots
+  bool print = true;          // header, progress and timing on stderr
+  /// Times at which profile_u(y) is also recorded (couette verification).
+  std::vector<double> profile_times;
+  std::vector<std::vector<double>>* profiles = nullptr; // one per profile time
+};
+
+RunResult simulate(const Scene& scene, const RunOptions& options = {});
+
+/// Runs the scene with outputs in scene.output.directory (default output/<name>);
+/// returns the process exit code (0, or 3 if the run went unstable).
 int run_simulation(const Scene& scene);
 
 } // namespace magchain

@@ -1,0 +1,79 @@
+// Cell-linked list for the neighbour search, periodic in x on [0, L), bounded in y.
+// build() computes a counting-sort order by cell; after the particle arrays have
+// been permuted into that order, each cell's particles are one contiguous range and
+// for_each_neighbour() visits every particle within the kernel support.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace magchain::sph {
+
+class CellList {
+public:
+  struct NeighbourCell {
+    std::uint32_t cell;
+    double shift_x; // add to the neighbour's x to get its periodic image next to us
+  };
+
+  /// Cells at least `support` wide; y cells cover [y_min, y_max] (outside is clamped).
+  void setup(double length, double y_min, double y_max, double support);
+
+  /// Fills `order` (new index -> old index) sorting particles by cell; afterwards
+  /// cell ranges refer to the permuted arrays. Returns the number of particles whose
+  /// y lies outside [y_min, y_max] (they were clamped into the edge cells).
+  std::size_t build(const std::vector<double>& x, const std::vector<double>& y,
+                    std::vector<std::uint32_t>& order);
+
+  std::uint32_t cell_of(double x, double y) const {
+    long cx = static_cast<long>(std::floor(x * inverse_cell_width_x_));
+    cx = ((cx % cells_x_) + cells_x_) % cells_x_;
+    long cy = static_cast<long>(std::floor((y - y_min_) * inverse_cell_width_y_));
+    cy = cy < 0 ? 0 : (cy >= cells_y_ ? cells_y_ - 1 : cy);
+    return static_cast<std::uint32_t>(cy * cells_x_ + cx);
+  }
+  std::uint32_t cell_of_particle(std::size_t i) const { return particle_cell_[i]; }
+  std::uint32_t begin(std::uint32_t cell) const { return cell_start_[cell]; }
+  std::uint32_t end(std::uint32_t cell) const { return cell_start_[cell + 1]; }
+  const NeighbourCell* neighbour_cells(std::uint32_t cell) const { return &neighbours_[9 * cell]; }
+  std::size_t cell_count() const { return static_cast<std::size_t>(cells_x_ * cells_y_); }
+  double length() const { return length_; }
+
+  /// Calls f(j, dx, dy, r2) for every particle j != skip within `support_squared` of
+  /// (xi, yi), with (dx, dy) = (xi - xj, yi - yj) using the nearest periodic image.
+  template <typename Function>
+  void for_each_neighbour(double xi, double yi, std::uint32_t cell, double support_squared,
+                          const double* x, const double* y, std::size_t skip, Function&& f) const {
+    const NeighbourCell* neighbours = neighbour_cells(cell);
+    for (int k = 0; k < 9; ++k) {
+      const NeighbourCell& nc = neighbours[k];
+      if (nc.cell == invalid_cell)
+        continue;
+      const double xs = xi - nc.shift_x;
+      const std::uint32_t jend = cell_start_[nc.cell + 1];
+      for (std::uint32_t j = cell_start_[nc.cell]; j < jend; ++j) {
+        const double dx = xs - x[j];
+        const double dy = yi - y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 < support_squared && j != skip)
+          f(j, dx, dy, r2);
+      }
+    }
+  }
+
+  static constexpr std::uint32_t invalid_cell = 0xffffffffu;
+
+private:
+  double length_ = 0, y_min_ = 0;
+  double inverse_cell_width_x_ = 0, inverse_cell_width_y_ = 0;
+  long cells_x_ = 0, cells_y_ = 0;
+  std::vector<std::uint32_t> cell_start_;     // size cells + 1
+  std::vector<std::uint32_t> particle_cell_;  // per particle (sorted order)
+  std::vector<std::uint32_t> unsorted_cell_;  // scratch
+  std::vector<std::uint32_t> cursor_;         // scratch
+  std::vector<NeighbourCell> neighbours_;     // 9 per cell
+};
+
+} // namespace magchain::sph

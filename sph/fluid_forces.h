@@ -1,0 +1,46 @@
+// Rates of the weakly compressible SPH equations (paper eqs. 2-3) for every fluid
+// particle i, summed over its neighbours j (fluid and boundary):
+//   continuity  d rho_i/dt = rho_i sum_j V_j (v_i - v_j) . grad_i W_ij,   V_j = m_j / rho_j
+//   pressure    a_i += - sum_j m_j (p_i + p_j) / (rho_i rho_j) grad_i W_ij
+//   viscosity   a_i += sum_j m_j 2 eta0 (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2)) v~_ij
+//               (Morris, Fox & Zhu 1997, eq. 8; v~ uses the wall-extrapolated velocities)
+//   body force  a_i += g
+// and the reaction of the same pair forces on each boundary particle, summed per body,
+// so that Newton's third law holds exactly between the fluid and every rigid body.
+#pragma once
+
+#include "cell_list.h"
+#include "particle_system.h"
+#include "rigid_boundary.h"
+
+#include <vector>
+
+namespace magchain::sph {
+
+struct FluidRateSummary {
+  double max_acceleration = 0; // max |a_i| over fluid particles [m/s^2]
+  double max_speed = 0;        // max |v_i| over fluid particles [m/s]
+  bool finite = true;          // false if a rate is NaN or infinite
+  std::size_t first_bad = 0;   // index of a fluid particle with a non-finite rate
+};
+
+struct ViscousModel {
+  double viscosity;      // eta0 [Pa s]
+  double smoothing_length; // h, for the 0.01 h^2 regularisation
+};
+
+/// Fills ax, ay, drho_dt of the fluid particles (boundary particles: zero).
+template <typename Kernel>
+FluidRateSummary compute_fluid_rates(ParticleArrays& particles, const CellList& cells,
+                                     const Kernel& kernel, const ViscousModel& viscous,
+                                     double body_force_x, double body_force_y);
+
+/// Load of the fluid on each body (force and torque about its centre), the exact
+/// reaction of the boundary terms of compute_fluid_rates(). `loads` has one entry per body.
+template <typename Kernel>
+void compute_boundary_loads(const ParticleArrays& particles, const CellList& cells,
+                            const Kernel& kernel, const ViscousModel& viscous,
+                            const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
+                            std::vector<BodyLoad>& per_thread_scratch);
+
+} // namespace magchain::sph

@@ -1,0 +1,70 @@
+// Smoothing kernels in 2D (h: smoothing length, q = r/h).
+//   Wendland C2:     W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1),               q < 2
+//   quintic spline:  W = 7/(478 pi h^2) [(3-q)^5 - 6(2-q)^5 + 15(1-q)^5], q < 3 (Morris et al. 1997)
+// Each provides W(r) and F(r) = (1/r) dW/dr, so that grad_i W_ij = (r_i - r_j) F(r_ij).
+#pragma once
+
+#include <cmath>
+
+namespace magchain::sph {
+
+struct WendlandC2 {
+  double h, inv_h, normalisation, support, support_squared;
+  explicit WendlandC2(double smoothing_length)
+      : h(smoothing_length), inv_h(1.0 / smoothing_length),
+        normalisation(7.0 / (4.0 * M_PI * smoothing_length * smoothing_length)),
+        support(2.0 * smoothing_length), support_squared(support * support) {}
+  static constexpr double support_factor = 2.0;
+
+  double value(double r) const {
+    const double q = r * inv_h;
+    if (q >= 2.0)
+      return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return normalisation * t * t * t * t * (2.0 * q + 1.0);
+  }
+  // (1/r) dW/dr = normalisation * (-5 (1 - q/2)^3) / h^2
+  double gradient_factor(double r) const {
+    const double q = r * inv_h;
+    if (q >= 2.0)
+      return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return -5.0 * normalisation * t * t * t * inv_h * inv_h;
+  }
+};
+
+struct QuinticSpline {
+  double h, inv_h, normalisation, support, support_squared;
+  explicit QuinticSpline(double smoothing_length)
+      : h(smoothing_length), inv_h(1.0 / smoothing_length),
+        normalisation(7.0 / (478.0 * M_PI * smoothing_length * smoothing_length)),
+        support(3.0 * smoothing_length), support_squared(support * support) {}
+  static constexpr double support_factor = 3.0;
+
+  double value(double r) const {
+    const double q = r * inv_h;
+    if (q >= 3.0)
+      return 0.0;
+    auto p5 = [](double x) { return x * x * x * x * x; };
+    double w = p5(3.0 - q);
+    if (q < 2.0)
+      w -= 6.0 * p5(2.0 - q);
+    if (q < 1.0)
+      w += 15.0 * p5(1.0 - q);
+    return normalisation * w;
+  }
+  double gradient_factor(double r) const {
+    const double q = r * inv_h;
+    if (q >= 3.0 || r <= 0.0)
+      return 0.0;
+    auto p4 = [](double x) { return x * x * x * x; };
+    double dw = -5.0 * p4(3.0 - q);
+    if (q < 2.0)
+      dw += 30.0 * p4(2.0 - q);
+    if (q < 1.0)
+      dw -= 75.0 * p4(1.0 - q);
+    return normalisation * dw * inv_h / r;
+  }
+};
+
+} // namespace magchain::sph

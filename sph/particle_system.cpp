@@ -1,0 +1,63 @@
+#include "particle_system.h"
+
+#include <utility>
+
+namespace magchain::sph {
+
+void ParticleArrays::resize(std::size_t n) {
+  for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &volume, &density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy,
+                  &ax, &ay, &drho_dt})
+    a->resize(n, 0.0);
+  kind.resize(n, 0);
+  body.resize(n, -1);
+  id.resize(n, 0);
+}
+
+void ParticleArrays::push_back(double px, double py, double pvx, double pvy, double prho,
+                               double pvolume, ParticleKind pkind, std::int32_t pbody,
+                               std::int64_t pid) {
+  x.push_back(px);
+  y.push_back(py);
+  vx.push_back(pvx);
+  vy.push_back(pvy);
+  rho.push_back(prho);
+  volume.push_back(pvolume);
+  mass.push_back(prho * pvolume);
+  kind.push_back(static_cast<std::uint8_t>(pkind));
+  body.push_back(pbody);
+  id.push_back(pid);
+  for (auto* a : {&density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy, &ax, &ay, &drho_dt})
+    a->push_back(0.0);
+}
+
+namespace {
+template <typename T>
+void permute_array(std::vector<T>& data, std::vector<T>& buffer,
+                   const std::vector<std::uint32_t>& order) {
+  buffer.resize(data.size());
+  const std::size_t n = order.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k)
+    buffer[k] = data[order[k]];
+  std::swap(data, buffer);
+}
+} // namespace
+
+void ParticleArrays::permute(const std::vector<std::uint32_t>& order, ParticleArrays& scratch) {
+  permute_array(x, scratch.x, order);
+  permute_array(y, scratch.y, order);
+  permute_array(vx, scratch.vx, order);
+  permute_array(vy, scratch.vy, order);
+  permute_array(rho, scratch.rho, order);
+  permute_array(mass, scratch.mass, order);
+  permute_array(volume, scratch.volume, order);
+  permute_array(kind, scratch.kind, order);
+  permute_array(body, scratch.body, order);
+  permute_array(id, scratch.id, order);
+  // Leap-frog needs last step's rates: they travel with the particles too.
+  permute_array(ax, scratch.ax, order);
+  permute_array(ay, scratch.ay, order);
+  permute_array(drho_dt, scratch.drho_dt, order);
+}
+
+} // namespace magchain::sph

@@ -1,0 +1,42 @@
+// Structure-of-arrays storage of all SPH particles: fluid, channel walls and the
+// particles filling rigid bodies. Boundary particles ("wall" and "solid") belong to a
+// rigid boundary body (the two walls first, then the cylinders).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace magchain::sph {
+
+enum class ParticleKind : std::uint8_t { fluid = 0, boundary = 1 };
+
+struct ParticleArrays {
+  // State integrated in time (leap-frog: velocity and density at half steps).
+  std::vector<double> x, y;            // position [m]
+  std::vector<double> vx, vy;          // fluid: velocity; boundary: rigid-body velocity
+  std::vector<double> rho;             // density [kg/m^3]
+  std::vector<double> mass;            // [kg/m]; boundary: rho_w V (updated each step)
+  std::vector<double> volume;          // reference volume dp^2 [m^2]
+  std::vector<std::uint8_t> kind;      // ParticleKind
+  std::vector<std::int32_t> body;      // boundary body index, -1 for fluid
+  std::vector<std::int64_t> id;        // identity, stable under reordering
+  // Per step, not reordered: the state at the force evaluation time t_n.
+  std::vector<double> density;                // rho^n (boundary: extrapolated)
+  std::vector<double> velocity_x, velocity_y; // v^n (boundary: rigid-body velocity)
+  std::vector<double> pressure;
+  std::vector<double> viscous_vx, viscous_vy; // velocity seen by the viscous term
+  std::vector<double> ax, ay, drho_dt;
+
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  /// Appends one particle; the per-step arrays get zeros.
+  void push_back(double x, double y, double vx, double vy, double rho, double volume,
+                 ParticleKind kind, std::int32_t body, std::int64_t id);
+  bool is_fluid(std::size_t i) const { return kind[i] == static_cast<std::uint8_t>(ParticleKind::fluid); }
+
+  /// Reorders the state arrays by `order` (new index k takes old index order[k]),
+  /// using `scratch` as the buffer (no allocation once sized).
+  void permute(const std::vector<std::uint32_t>& order, ParticleArrays& scratch);
+};
+
+} // namespace magchain::sph

@@ -1,0 +1,29 @@
+// Kinematics of a rigid boundary body (a channel wall or a cylinder), and the load the
+// fluid exerts on it. Boundary particles move with the body: v = V + omega x (r - c).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace magchain::sph {
+
+struct RigidMotion {
+  double centre_x = 0, centre_y = 0;             // c [m] (walls: any point)
+  double velocity_x = 0, velocity_y = 0;         // V [m/s]
+  double angular_velocity = 0;                   // omega [1/s]
+  double acceleration_x = 0, acceleration_y = 0; // dV/dt [m/s^2]
+  double angular_acceleration = 0;               // d omega/dt [1/s^2]
+};
+
+/// Rigid displacement of a body over one step: translation, then rotation by
+/// `rotation` about the (new) centre.
+struct RigidDisplacement {
+  double dx = 0, dy = 0, rotation = 0;
+};
+
+/// Force [N/m] and torque about the body centre [N m/m] that the fluid exerts on a body.
+struct BodyLoad {
+  double force_x = 0, force_y = 0, torque = 0;
+};
+
+} // namespace magchain::sph

@@ -1,0 +1,78 @@
+#include "wall_boundary.h"
+
+#include "kernel.h"
+
+#include <cmath>
+
+namespace magchain::sph {
+
+template <typename Kernel>
+void extrapolate_boundary_state(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
+                                const LinearEquationOfState& eos,
+                                const std::vector<RigidMotion>& motions, double body_force_x,
+                                double body_force_y) {
+  const std::size_t n = p.size();
+  const double length = cells.length();
+  const double* x = p.x.data();
+  const double* y = p.y.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t w = 0; w < n; ++w) {
+    if (p.is_fluid(w))
+      continue;
+    const RigidMotion& m = motions[p.body[w]];
+    // Position relative to the body centre, nearest periodic image in x.
+    double rx = x[w] - m.centre_x;
+    rx -= length * std::round(rx / length);
+    const double ry = y[w] - m.centre_y;
+    // Rigid-body velocity and acceleration at the particle.
+    const double vbx = m.velocity_x - m.angular_velocity * ry;
+    const double vby = m.velocity_y + m.angular_velocity * rx;
+    const double omega2 = m.angular_velocity * m.angular_velocity;
+    const double abx = m.acceleration_x - m.angular_acceleration * ry - omega2 * rx;
+    const double aby = m.acceleration_y + m.angular_acceleration * rx - omega2 * ry;
+    p.velocity_x[w] = vbx;
+    p.velocity_y[w] = vby;
+
+    double sum_w = 0, sum_vx = 0, sum_vy = 0, sum_p = 0, sum_rho_rx = 0, sum_rho_ry = 0;
+    cells.for_each_neighbour(
+        x[w], y[w], cells.cell_of_particle(w), kernel.support_squared, x, y, w,
+        [&](std::size_t f, double dx, double dy, double r2) {
+          if (!p.is_fluid(f))
+            return;
+          const double wf = kernel.value(std::sqrt(r2));
+          sum_w += wf;
+          sum_vx += p.velocity_x[f] * wf;
+          sum_vy += p.velocity_y[f] * wf;
+          sum_p += p.pressure[f] * wf;
+          sum_rho_rx += p.density[f] * dx * wf; // dx = x_w - x_f
+          sum_rho_ry += p.density[f] * dy * wf;
+        });
+    double pressure, viscous_vx, viscous_vy;
+    if (sum_w > 0) {
+      pressure = (sum_p + (body_force_x - abx) * sum_rho_rx + (body_force_y - aby) * sum_rho_ry) /
+                 sum_w;
+      viscous_vx = 2.0 * vbx - sum_vx / sum_w;
+      viscous_vy = 2.0 * vby - sum_vy / sum_w;
+    } else {
+      pressure = eos.background_pressure;
+      viscous_vx = vbx;
+      viscous_vy = vby;
+    }
+    p.pressure[w] = pressure;
+    p.density[w] = eos.density(pressure);
+    p.mass[w] = p.density[w] * p.volume[w];
+    p.viscous_vx[w] = viscous_vx;
+    p.viscous_vy[w] = viscous_vy;
+  }
+}
+
+template void extrapolate_boundary_state<WendlandC2>(ParticleArrays&, const CellList&,
+                                                     const WendlandC2&, const LinearEquationOfState&,
+                                                     const std::vector<RigidMotion>&, double, double);
+template void extrapolate_boundary_state<QuinticSpline>(ParticleArrays&, const CellList&,
+                                                        const QuinticSpline&,
+                                                        const LinearEquationOfState&,
+                                                        const std::vector<RigidMotion>&, double,
+                                                        double);
+
+} // namespace magchain::sph

@@ -1,0 +1,145 @@
+#include "wcsph_solver.h"
+
+#include "wall_boundary.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace magchain::sph {
+
+WCSPHSolver::WCSPHSolver(ParticleArrays particles, const FluidModel& fluid,
+                         const SolverGeometry& geometry, std::size_t boundary_bodies)
+    : particles_(std::move(particles)), fluid_(fluid), geometry_(geometry),
+      eos_{fluid.rest_density, fluid.speed_of_sound, fluid.background_pressure},
+      loads_(boundary_bodies) {
+  if (geometry.smoothing_length <= 0 || geometry.length <= 0 || geometry.y_max <= geometry.y_min)
+    throw std::invalid_argument("WCSPHSolver: invalid geometry");
+  cells_.setup(geometry.length, geometry.y_min, geometry.y_max, kernel_support());
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.is_fluid(i))
+      ++fluid_count_;
+    else if (particles_.body[i] < 0 || static_cast<std::size_t>(particles_.body[i]) >= boundary_bodies)
+      throw std::invalid_argument("WCSPHSolver: boundary particle without a valid body");
+  }
+  scratch_.resize(particles_.size());
+}
+
+double WCSPHSolver::kernel_support() const {
+  const double factor =
+      geometry_.kernel == Kernel::wendland_c2 ? WendlandC2::support_factor : QuinticSpline::support_factor;
+  return factor * geometry_.smoothing_length;
+}
+
+double WCSPHSolver::stable_time_step(double cfl, double viscous_factor) const {
+  const double h = geometry_.smoothing_length;
+  const double nu = fluid_.viscosity / fluid_.rest_density;
+  double dt = cfl * h / (fluid_.speed_of_sound + rates_.max_speed);
+  dt = std::min(dt, viscous_factor * h * h / nu);
+  if (rates_.max_acceleration > 0)
+    dt = std::min(dt, 0.25 * std::sqrt(h / rates_.max_acceleration));
+  return dt;
+}
+
+void WCSPHSolver::sort_particles() {
+  cells_.build(particles_.x, particles_.y, order_);
+  particles_.permute(order_, scratch_);
+}
+
+StepProblem WCSPHSolver::evaluate(const std::vector<RigidMotion>& motions) {
+  if (motions.size() != loads_.size())
+    throw std::invalid_argument("WCSPHSolver::evaluate: one motion per boundary body expected");
+  if (geometry_.kernel == Kernel::wendland_c2)
+    return evaluate_with(WendlandC2(geometry_.smoothing_length), motions);
+  return evaluate_with(QuinticSpline(geometry_.smoothing_length), motions);
+}
+
+template <typename KernelType>
+StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
+                                       const std::vector<RigidMotion>& motions) {
+  sort_particles();
+  ParticleArrays& p = particles_;
+  const std::size_t n = p.size();
+  // Predict the fluid state at t_n from the half-step state and last rates.
+  const double half_dt = first_step_ ? 0.0 : 0.5 * last_dt_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.is_fluid(i))
+      continue;
+    p.velocity_x[i] = p.vx[i] + half_dt * p.ax[i];
+    p.velocity_y[i] = p.vy[i] + half_dt * p.ay[i];
+    p.viscous_vx[i] = p.velocity_x[i];
+    p.viscous_vy[i] = p.velocity_y[i];
+    p.density[i] = p.rho[i] + half_dt * p.drho_dt[i];
+    p.pressure[i] = eos_.pressure(p.density[i]);
+  }
+  extrapolate_boundary_state(p, cells_, kernel, eos_, motions, fluid_.body_force_x,
+                             fluid_.body_force_y);
+  const ViscousModel viscous{fluid_.viscosity, geometry_.smoothing_length};
+  rates_ = compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
+  compute_boundary_loads(p, cells_, kernel, viscous, motions, loads_, load_scratch_);
+  StepProblem problem;
+  if (!rates_.finite) {
+    std::ostringstream message;
+    const std::size_t i = rates_.first_bad;
+    message << "non-finite acceleration or density rate at fluid particle " << p.id[i] << " (x = "
+            << p.x[i] << " m, y = " << p.y[i] << " m)";
+    problem = {false, message.str()};
+  }
+  return problem;
+}
+
+StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>& displacements,
+                                 const std::vector<RigidMotion>& motions_before) {
+  ParticleArrays& p = particles_;
+  const std::size_t n = p.size();
+  const double length = geometry_.length;
+  const double y_low = geometry_.y_min, y_high = geometry_.y_max;
+  std::size_t escaped = n;
+  const double kick = first_step_ ? 0.5 * dt : dt;
+#pragma omp parallel for schedule(static) reduction(min : escaped)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.is_fluid(i)) {
+      // The first kick is a half step: v^{1/2} = v^0 + dt/2 a^0.
+      p.vx[i] += kick * p.ax[i];
+      p.vy[i] += kick * p.ay[i];
+      p.rho[i] += kick * p.drho_dt[i];
+      p.x[i] += dt * p.vx[i];
+      p.y[i] += dt * p.vy[i];
+      if (!(p.y[i] > y_low && p.y[i] < y_high) || !std::isfinite(p.x[i]))
+        escaped = std::min(escaped, i);
+    } else {
+      // Rigid motion of the body: rotate about the old centre, then translate.
+      const RigidMotion& m = motions_before[p.body[i]];
+      const RigidDisplacement& d = displacements[p.body[i]];
+      double rx = p.x[i] - m.centre_x;
+      rx -= length * std::round(rx / length);
+      const double ry = p.y[i] - m.centre_y;
+      const double c = std::cos(d.rotation), s = std::sin(d.rotation);
+      p.x[i] = m.centre_x + d.dx + c * rx - s * ry;
+      p.y[i] = m.centre_y + d.dy + s * rx + c * ry;
+      p.vx[i] = p.velocity_x[i];
+      p.vy[i] = p.velocity_y[i];
+    }
+    // Periodic wrap into [0, L).
+    if (p.x[i] >= length)
+      p.x[i] -= length * std::floor(p.x[i] / length);
+    else if (p.x[i] < 0)
+      p.x[i] += length * std::ceil(-p.x[i] / length);
+    if (p.x[i] >= length)
+      p.x[i] = 0;
+  }
+  last_dt_ = dt;
+  first_step_ = false;
+  StepProblem problem;
+  if (escaped < n) {
+    std::ostringstream message;
+    message << "fluid particle " << p.id[escaped] << " left the domain (x = " << p.x[escaped]
+            << " m, y = " << p.y[escaped] << " m, v = (" << p.vx[escaped] << ", " << p.vy[escaped]
+            << ") m/s)";
+    problem = {false, message.str()};
+  }
+  return problem;
+}
+
+} // namespace magchain::sph

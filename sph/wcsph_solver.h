@@ -1,0 +1,90 @@
+// Weakly compressible SPH solver for a fluid between rigid boundary bodies, periodic in x.
+// Time integration: leap-frog (kick-drift), one neighbour pass per step:
+//   v^n = v^{n-1/2} + dt/2 a^{n-1},  rho^n = rho^{n-1/2} + dt/2 (drho/dt)^{n-1}   (predict)
+//   a^n, (drho/dt)^n from (x^n, v^n, rho^n)                                      (evaluate)
+//   v^{n+1/2} = v^{n-1/2} + dt a^n, rho^{n+1/2} = rho^{n-1/2} + dt (drho/dt)^n,
+//   x^{n+1} = x^n + dt v^{n+1/2}                                                   (advance)
+// Boundary particles move rigidly with their body (displacements given by the caller).
+#pragma once
+
+#include "cell_list.h"
+#include "equation_of_state.h"
+#include "fluid_forces.h"
+#include "kernel.h"
+#include "particle_system.h"
+#include "rigid_boundary.h"
+
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace magchain::sph {
+
+enum class Kernel { wendland_c2, quintic_spline };
+
+struct FluidModel {
+  double rest_density = 1000;     // rho0 [kg/m^3]
+  double viscosity = 1e-3;        // eta0 [Pa s]
+  double speed_of_sound = 1;      // c [m/s]
+  double background_pressure = 0; // p_b [Pa]
+  double body_force_x = 0, body_force_y = 0; // g [m/s^2]
+};
+
+struct SolverGeometry {
+  double length = 0;             // periodic length L [m]
+  double y_min = 0, y_max = 0;   // extent of all particles, boundaries included [m]
+  double smoothing_length = 0;   // h [m]
+  Kernel kernel = Kernel::wendland_c2;
+};
+
+/// Why a step could not be completed.
+struct StepProblem {
+  bool ok = true;
+  std::string message; // where and what, for the user
+};
+
+class WCSPHSolver {
+public:
+  WCSPHSolver(ParticleArrays particles, const FluidModel& fluid, const SolverGeometry& geometry,
+              std::size_t boundary_bodies);
+
+  /// Evaluates the rates at the current positions with the bodies moving as `motions`
+  /// (one per body); returns the fluid's load on each body. Call once per step, then advance().
+  StepProblem evaluate(const std::vector<RigidMotion>& motions);
+  /// Advances fluid and boundary particles by dt (rigid displacement per body).
+  StepProblem advance(double dt, const std::vector<RigidDisplacement>& displacements,
+                      const std::vector<RigidMotion>& motions_before);
+
+  const std::vector<BodyLoad>& body_loads() const { return loads_; }
+  const FluidRateSummary& last_rates() const { return rates_; }
+  const ParticleArrays& particles() const { return particles_; }
+  ParticleArrays& particles() { return particles_; }
+  const CellList& cells() const { return cells_; }
+  const FluidModel& fluid() const { return fluid_; }
+  const SolverGeometry& geometry() const { return geometry_; }
+  double kernel_support() const;
+  std::size_t fluid_count() const { return fluid_count_; }
+  /// Largest stable time step: acoustic CFL, viscous and force conditions.
+  double stable_time_step(double cfl, double viscous_factor) const;
+
+private:
+  void sort_particles();
+  template <typename KernelType>
+  StepProblem evaluate_with(const KernelType& kernel, const std::vector<RigidMotion>& motions);
+
+  ParticleArrays particles_;
+  ParticleArrays scratch_;
+  CellList cells_;
+  std::vector<std::uint32_t> order_;
+  FluidModel fluid_;
+  SolverGeometry geometry_;
+  LinearEquationOfState eos_;
+  std::vector<BodyLoad> loads_;
+  std::vector<BodyLoad> load_scratch_;
+  FluidRateSummary rates_;
+  std::size_t fluid_count_ = 0;
+  bool first_step_ = true;
+  double last_dt_ = 0;
+};
+
+} // namespace magchain::sph

@@ -1,0 +1,103 @@
+#include "channel_flow.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace magchain {
+
+double speed_of_sound_for(const Scene& scene) {
+  if (scene.sph.speed_of_sound > 0)
+    return scene.sph.speed_of_sound;
+  const double delta = scene.sph.density_variation;
+  const double velocity = std::max(scene.flow.wall_speed(scene.domain.height), 1e-12);
+  double length_scale = scene.domain.height;
+  if (scene.particles.count() > 0)
+    length_scale = std::min(length_scale, scene.particles.radius);
+  const double nu = scene.kinematic_viscosity();
+  return std::sqrt(std::max(velocity * velocity, nu * velocity / length_scale) / delta);
+}
+
+ChannelFlow build_channel_flow(const Scene& scene) {
+  ChannelFlow flow;
+  flow.spacing = scene.particle_spacing();
+  flow.smoothing_length = scene.sph.smoothing_length_factor * flow.spacing;
+  const sph::Kernel kernel = scene.sph.kernel == KernelKind::quintic_spline
+                                 ? sph::Kernel::quintic_spline
+                                 : sph::Kernel::wendland_c2;
+  const double support_factor = kernel == sph::Kernel::wendland_c2 ? 2.0 : 3.0;
+
+  sph::ChannelLattice lattice;
+  lattice.length = scene.domain.length;
+  lattice.height = scene.domain.height;
+  lattice.spacing = flow.spacing;
+  lattice.wall_layers = static_cast<int>(std::ceil(support_factor * flow.smoothing_length / flow.spacing));
+  lattice.rest_density = scene.fluid.density;
+  lattice.cylinder_centers = scene.particles.centers;
+  lattice.cylinder_radius = scene.particles.radius;
+  sph::ParticleArrays particles = sph::build_channel_particles(lattice, flow.lattice);
+  flow.bodies = 2 + scene.particles.count();
+
+  flow.walls = WallKinematics::from_scene(scene);
+  if (scene.flow.initial_velocity == InitialVelocity::linear_shear) {
+    const double u0 = flow.walls.speed(0.0);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (particles.is_fluid(i))
+        particles.vx[i] = u0 * (2.0 * particles.y[i] / scene.domain.height - 1.0);
+  }
+
+  flow.speed_of_sound = speed_of_sound_for(scene);
+  sph::FluidModel fluid;
+  fluid.rest_density = scene.fluid.density;
+  fluid.viscosity = scene.fluid.viscosity;
+  fluid.speed_of_sound = flow.speed_of_sound;
+  fluid.background_pressure =
+      scene.sph.background_pressure * scene.fluid.density * flow.speed_of_sound * flow.speed_of_sound;
+  sph::SolverGeometry geometry;
+  geometry.length = scene.domain.length;
+  geometry.y_min = flow.lattice.y_min;
+  geometry.y_max = flow.lattice.y_max;
+  geometry.smoothing_length = flow.smoothing_length;
+  geometry.kernel = kernel;
+  flow.solver = std::make_unique<sph::WCSPHSolver>(std::move(particles), fluid, geometry, flow.bodies);
+
+  // Constant time step: acoustic CFL with the wall speed, and the viscous limit.
+  const double h = flow.smoothing_length;
+  const double nu = scene.kinematic_viscosity();
+  double dt = scene.sph.cfl_number * h / (flow.speed_of_sound + flow.walls.wall_speed);
+  if (scene.sph.viscosity == ViscosityTreatment::explicit_)
+    dt = std::min(dt, scene.sph.viscous_time_step_factor * h * h / nu);
+  if (scene.flow.mode == FlowMode::saos) {
+    // A whole number of steps per period keeps the sampling phase-locked.
+    const double period = 2.0 * M_PI / scene.flow.angular_frequency;
+    dt = period / std::ceil(period / dt);
+  }
+  flow.time_step = dt;
+  return flow;
+}
+
+void ChannelFlow::wall_motions(double t, std::vector<sph::RigidMotion>& motions) const {
+  motions.resize(bodies);
+  const double u = walls.speed(t), a = walls.acceleration(t);
+  motions[0] = sph::RigidMotion{};
+  motions[0].velocity_x = -u;
+  motions[0].acceleration_x = -a;
+  motions[1] = sph::RigidMotion{};
+  motions[1].velocity_x = u;
+  motions[1].acceleration_x = a;
+}
+
+void ChannelFlow::wall_displacements(double t, double dt,
+                                     std::vector<sph::RigidDisplacement>& d) const {
+  d.resize(bodies);
+  const double s = walls.displacement(t, dt);
+  d[0] = {-s, 0.0, 0.0};
+  d[1] = {s, 0.0, 0.0};
+}
+
+void wall_shear_stress(const std::vector<sph::BodyLoad>& loads, double length,
+                       double& sigma_bottom, double& sigma_top) {
+  sigma_bottom = loads[0].force_x / length;
+  sigma_top = -loads[1].force_x / length;
+}
+
+} // namespace magchain

@@ -1,0 +1,40 @@
+// Builds the SPH model of a scene's channel: particles, speed of sound, time step.
+#pragma once
+
+#include "scene.h"
+#include "sph/channel_lattice.h"
+#include "sph/wcsph_solver.h"
+#include "wall_kinematics.h"
+
+#include <memory>
+#include <vector>
+
+namespace magchain {
+
+struct ChannelFlow {
+  std::unique_ptr<sph::WCSPHSolver> solver;
+  sph::LatticeInfo lattice;
+  WallKinematics walls;
+  double spacing = 0;          // dp [m]
+  double smoothing_length = 0; // h [m]
+  double speed_of_sound = 0;   // c [m/s]
+  double time_step = 0;        // dt [s], constant for the run
+  std::size_t bodies = 2;      // walls (+ cylinders)
+
+  /// Rigid motions of the walls at time t (bodies 0 and 1).
+  void wall_motions(double t, std::vector<sph::RigidMotion>& motions) const;
+  void wall_displacements(double t, double dt, std::vector<sph::RigidDisplacement>& d) const;
+};
+
+/// Speed of sound of Morris et al. (1997), eq. (4): c^2 >= max(V^2, nu V / L) / delta
+/// with V the wall speed and L the smallest flow length scale (H, or a with cylinders).
+double speed_of_sound_for(const Scene& scene);
+
+ChannelFlow build_channel_flow(const Scene& scene);
+
+/// Wall shear stresses of eq. (1) from the loads on the walls: sigma_bottom = F_x(bottom)/L,
+/// sigma_top = -F_x(top)/L (traction sigma . n with n into the fluid).
+void wall_shear_stress(const std::vector<sph::BodyLoad>& loads, double length,
+                       double& sigma_bottom, double& sigma_top);
+
+} // namespace magchain
