@@ -1,4 +1,5 @@
 #include "cell_list.h"
+#include "parallel.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -52,7 +53,7 @@ std::size_t CellList::build(const std::vector<double>& x, const std::vector<doub
   order.resize(n);
   std::size_t outside = 0;
   const double y_max = y_min_ + cells_y_ / inverse_cell_width_y_;
-#pragma omp parallel for schedule(static) reduction(+ : outside)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(+ : outside)
   for (std::size_t i = 0; i < n; ++i) {
     unsorted_cell_[i] = cell_of(x[i], y[i]);
     if (!(y[i] >= y_min_ && y[i] <= y_max))

@@ -1,4 +1,5 @@
 #include "fluid_forces.h"
+#include "parallel.h"
 
 #include "kernel.h"
 
@@ -21,23 +22,27 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
   const double* uy = p.velocity_y.data();
   const double* wx = p.viscous_vx.data();
   const double* wy = p.viscous_vy.data();
+  const double* moment = p.viscous_moment.data();
+  const bool corrected = viscous.corrected;
   const double two_eta = 2.0 * viscous.viscosity;
   const double regularisation = 0.01 * viscous.smoothing_length * viscous.smoothing_length;
   double max_a2 = 0, max_v2 = 0;
   bool finite = true;
   std::size_t first_bad = 0;
 
-#pragma omp parallel for schedule(static) reduction(max : max_a2, max_v2)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(max : max_a2, max_v2)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.is_fluid(i)) {
       p.ax[i] = p.ay[i] = p.drho_dt[i] = 0.0;
+      p.viscous_moment_next[i] = 1.0;
       continue;
     }
     const double rho_i = density[i];
     const double p_i = pressure[i];
     const double ux_i = ux[i], uy_i = uy[i];
     const double wx_i = wx[i], wy_i = wy[i];
-    double ax = 0, ay = 0, div = 0;
+    const double moment_i = moment[i];
+    double ax = 0, ay = 0, div = 0, moment_sum = 0;
     cells.for_each_neighbour(
         x[i], y[i], cells.cell_of_particle(i), kernel.support_squared, x, y, i,
         [&](std::size_t j, double dx, double dy, double r2) {
@@ -47,7 +52,11 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
           div += m_over_rho_j * ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f;
           // pressure and Morris viscosity share the factor m_j / (rho_i rho_j)
           const double pressure_term = -(p_i + pressure[j]) * f;
-          const double viscous_term = two_eta * r2 * f / (r2 + regularisation);
+          const double g = r2 * f / (r2 + regularisation); // r.grad W / (r^2 + 0.01 h^2)
+          moment_sum += m_over_rho_j * r2 * g;
+          const double moment_j = p.is_fluid(j) ? moment[j] : moment_i;
+          const double correction = corrected ? 2.0 / (moment_i + moment_j) : 1.0;
+          const double viscous_term = two_eta * g * correction;
           const double common = m_over_rho_j / rho_i;
           ax += common * (pressure_term * dx + viscous_term * (wx_i - wx[j]));
           ay += common * (pressure_term * dy + viscous_term * (wy_i - wy[j]));
@@ -57,6 +66,7 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
     p.ax[i] = ax;
     p.ay[i] = ay;
     p.drho_dt[i] = rho_i * div;
+    p.viscous_moment_next[i] = -0.5 * moment_sum;
     const double a2 = ax * ax + ay * ay;
     max_a2 = a2 > max_a2 ? a2 : max_a2;
     const double v2 = ux_i * ux_i + uy_i * uy_i;
@@ -92,7 +102,7 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
   const double regularisation = 0.01 * viscous.smoothing_length * viscous.smoothing_length;
   const double length = cells.length();
 
-#pragma omp parallel
+#pragma omp parallel if (n >= parallel_threshold)
   {
     BodyLoad* mine = &scratch[bodies * omp_get_thread_num()];
 #pragma omp for schedule(static)
@@ -112,7 +122,8 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
             const double f = kernel.gradient_factor(std::sqrt(r2));
             const double common = p.mass[i] * p.mass[j] / (p.density[i] * rho_j);
             const double pressure_term = -(p.pressure[i] + p_j) * f;
-            const double viscous_term = two_eta * r2 * f / (r2 + regularisation);
+            const double correction = viscous.corrected ? 1.0 / p.viscous_moment[i] : 1.0;
+            const double viscous_term = two_eta * r2 * f / (r2 + regularisation) * correction;
             // m_i a_i(from j) = common * (pressure_term * (-dx) + viscous_term * (w_i - w_j))
             fx -= common * (-pressure_term * dx + viscous_term * (p.viscous_vx[i] - wx_j));
             fy -= common * (-pressure_term * dy + viscous_term * (p.viscous_vy[i] - wy_j));

@@ -5,6 +5,14 @@
 //   viscosity   a_i += sum_j m_j 2 eta0 (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2)) v~_ij
 //               (Morris, Fox & Zhu 1997, eq. 8; v~ uses the wall-extrapolated velocities)
 //   body force  a_i += g
+// With the corrected operator the viscous pair term is scaled by 2/(K_i + K_j)
+// (1/K_i towards boundary particles), where
+//   K_i = -1/2 sum_j V_j r_ij^2 G_ij,  G_ij = r_ij . grad_i W_ij / (r_ij^2 + 0.01 h^2)
+// is the discrete second moment of the operator: K = 1 for the continuous kernel, but
+// about 0.96 on a lattice with h = 1.3 dp, which otherwise lowers the effective
+// viscosity by 4 % at every resolution (the isotropic form of the moment-matrix
+// correction of Fatehi & Manzari 2011, Comput. Math. Appl. 61). K_i is evaluated at the
+// current positions and used in the next step (positions change by << dp per step).
 // and the reaction of the same pair forces on each boundary particle, summed per body,
 // so that Newton's third law holds exactly between the fluid and every rigid body.
 #pragma once
@@ -25,11 +33,12 @@ struct FluidRateSummary {
 };
 
 struct ViscousModel {
-  double viscosity;      // eta0 [Pa s]
+  double viscosity;        // eta0 [Pa s]
   double smoothing_length; // h, for the 0.01 h^2 regularisation
+  bool corrected = true;   // scale by the discrete second moment K (see above)
 };
 
-/// Fills ax, ay, drho_dt of the fluid particles (boundary particles: zero).
+/// Fills ax, ay, drho_dt and viscous_moment_next of the fluid particles (boundary: zero).
 template <typename Kernel>
 FluidRateSummary compute_fluid_rates(ParticleArrays& particles, const CellList& cells,
                                      const Kernel& kernel, const ViscousModel& viscous,

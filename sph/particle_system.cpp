@@ -1,4 +1,5 @@
 #include "particle_system.h"
+#include "parallel.h"
 
 #include <utility>
 
@@ -6,8 +7,9 @@ namespace magchain::sph {
 
 void ParticleArrays::resize(std::size_t n) {
   for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &volume, &density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy,
-                  &ax, &ay, &drho_dt})
+                  &ax, &ay, &drho_dt, &viscous_moment_next})
     a->resize(n, 0.0);
+  viscous_moment.resize(n, 1.0);
   kind.resize(n, 0);
   body.resize(n, -1);
   id.resize(n, 0);
@@ -26,6 +28,8 @@ void ParticleArrays::push_back(double px, double py, double pvx, double pvy, dou
   kind.push_back(static_cast<std::uint8_t>(pkind));
   body.push_back(pbody);
   id.push_back(pid);
+  viscous_moment.push_back(1.0);
+  viscous_moment_next.push_back(1.0);
   for (auto* a : {&density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy, &ax, &ay, &drho_dt})
     a->push_back(0.0);
 }
@@ -36,7 +40,7 @@ void permute_array(std::vector<T>& data, std::vector<T>& buffer,
                    const std::vector<std::uint32_t>& order) {
   buffer.resize(data.size());
   const std::size_t n = order.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t k = 0; k < n; ++k)
     buffer[k] = data[order[k]];
   std::swap(data, buffer);
@@ -54,6 +58,7 @@ void ParticleArrays::permute(const std::vector<std::uint32_t>& order, ParticleAr
   permute_array(kind, scratch.kind, order);
   permute_array(body, scratch.body, order);
   permute_array(id, scratch.id, order);
+  permute_array(viscous_moment, scratch.viscous_moment, order);
   // Leap-frog needs last step's rates: they travel with the particles too.
   permute_array(ax, scratch.ax, order);
   permute_array(ay, scratch.ay, order);

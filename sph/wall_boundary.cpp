@@ -1,4 +1,5 @@
 #include "wall_boundary.h"
+#include "parallel.h"
 
 #include "kernel.h"
 
@@ -15,7 +16,7 @@ void extrapolate_boundary_state(ParticleArrays& p, const CellList& cells, const 
   const double length = cells.length();
   const double* x = p.x.data();
   const double* y = p.y.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t w = 0; w < n; ++w) {
     if (p.is_fluid(w))
       continue;

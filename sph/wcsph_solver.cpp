@@ -1,4 +1,5 @@
 #include "wcsph_solver.h"
+#include "parallel.h"
 
 #include "wall_boundary.h"
 
@@ -62,7 +63,7 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
   const std::size_t n = p.size();
   // Predict the fluid state at t_n from the half-step state and last rates.
   const double half_dt = first_step_ ? 0.0 : 0.5 * last_dt_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.is_fluid(i))
       continue;
@@ -75,9 +76,16 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
   }
   extrapolate_boundary_state(p, cells_, kernel, eos_, motions, fluid_.body_force_x,
                              fluid_.body_force_y);
-  const ViscousModel viscous{fluid_.viscosity, geometry_.smoothing_length};
+  const ViscousModel viscous{fluid_.viscosity, geometry_.smoothing_length,
+                             fluid_.corrected_viscosity};
+  if (first_step_ && viscous.corrected) {
+    // K_i of the initial positions before the first real evaluation.
+    compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
+    std::swap(p.viscous_moment, p.viscous_moment_next);
+  }
   rates_ = compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
   compute_boundary_loads(p, cells_, kernel, viscous, motions, loads_, load_scratch_);
+  std::swap(p.viscous_moment, p.viscous_moment_next); // K at x^n, for the next step
   StepProblem problem;
   if (!rates_.finite) {
     std::ostringstream message;
@@ -97,7 +105,7 @@ StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>
   const double y_low = geometry_.y_min, y_high = geometry_.y_max;
   std::size_t escaped = n;
   const double kick = first_step_ ? 0.5 * dt : dt;
-#pragma omp parallel for schedule(static) reduction(min : escaped)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(min : escaped)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fluid(i)) {
       // The first kick is a half step: v^{1/2} = v^0 + dt/2 a^0.

@@ -28,6 +28,7 @@ struct FluidModel {
   double speed_of_sound = 1;      // c [m/s]
   double background_pressure = 0; // p_b [Pa]
   double body_force_x = 0, body_force_y = 0; // g [m/s^2]
+  bool corrected_viscosity = true;            // second-moment corrected Morris operator
 };
 
 struct SolverGeometry {

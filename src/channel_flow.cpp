@@ -52,6 +52,7 @@ ChannelFlow build_channel_flow(const Scene& scene) {
   fluid.speed_of_sound = flow.speed_of_sound;
   fluid.background_pressure =
       scene.sph.background_pressure * scene.fluid.density * flow.speed_of_sound * flow.speed_of_sound;
+  fluid.corrected_viscosity = scene.sph.corrected_viscosity;
   sph::SolverGeometry geometry;
   geometry.length = scene.domain.length;
   geometry.y_min = flow.lattice.y_min;

@@ -199,6 +199,7 @@ Scene parse_scene(ParameterHandler& prm) {
       quantity(prm, "SPH", "viscous time step factor", Dimension::dimensionless);
   scene.sph.viscosity =
       prm.get("viscosity") == "implicit" ? ViscosityTreatment::implicit_ : ViscosityTreatment::explicit_;
+  scene.sph.corrected_viscosity = prm.get("viscous operator") == "corrected morris";
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
   prm.leave_subsection();
 
@@ -378,6 +379,9 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.declare_entry("viscous time step factor", "0.125", Anything(), "dt <= factor h^2 / nu");
   prm.declare_entry("viscosity", "explicit", Selection("explicit|implicit"),
                     "Time integration of the viscous term");
+  prm.declare_entry("viscous operator", "corrected morris", Selection("corrected morris|morris"),
+                    "morris: Morris et al. (1997); corrected morris: scaled by the discrete "
+                    "second moment of the kernel (exact flux for linear velocity fields)");
   prm.declare_entry("threads", "0", Anything(), "OpenMP threads for the SPH loops; 0 = all cores");
   prm.leave_subsection();
 

@@ -71,6 +71,7 @@ struct SPHSettings {
   double cfl_number = 0.25;
   double viscous_time_step_factor = 0.125; // dt <= factor h^2 / nu
   ViscosityTreatment viscosity = ViscosityTreatment::explicit_;
+  bool corrected_viscosity = true; // second-moment corrected Morris operator
   int threads = 0; // 0 = all cores
 };
 
