@@ -43,7 +43,8 @@ fem::FEOptions options_of(const Scene& scene) {
   o.mesh_grading = s.mesh_grading;
   o.max_mesh_size = s.max_mesh_size;
   o.cutoff_width = s.cutoff_width;
-  o.force_formula = s.force_formula == "surface" ? fem::ForceFormula::surface : fem::ForceFormula::volume;
+  o.force_formula =
+      s.force_formula == "surface" ? fem::ForceFormula::surface : fem::ForceFormula::volume;
   o.reuse_mesh = s.reuse_mesh;
   o.reuse_strain = s.reuse_strain;
   return o;

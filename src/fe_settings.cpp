@@ -12,8 +12,9 @@ void declare_fe_parameters(dealii::ParameterHandler& prm) {
   using dealii::Patterns::Bool;
   using dealii::Patterns::Selection;
   prm.declare_entry("degree", "2", Anything(), "Polynomial degree of the FE_Q elements (>= 1)");
-  prm.declare_entry("mapping degree", "0", Anything(),
-                    "Degree of the MappingQ that curves the cells along the circles; 0 = degree + 1");
+  prm.declare_entry(
+      "mapping degree", "0", Anything(),
+      "Degree of the MappingQ that curves the cells along the circles; 0 = degree + 1");
   prm.declare_entry("refinement cycles", "0", Anything(),
                     "Adaptive refinement cycles (flux-jump estimator) after the fitted mesh");
   prm.declare_entry("refine fraction", "0.3", Anything(),
@@ -25,15 +26,17 @@ void declare_fe_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("free space radius", "200", Anything(),
                     "Free space: radius of the outer circle in cylinder radii (beyond the "
                     "cluster's extent)");
-  prm.declare_entry("free space boundary", "dipole robin", Selection("dipole robin|dirichlet"),
-                    "Free space outer condition: dipole robin: dphi/dr + phi/R = 2 H0 y/R (exact "
-                    "for the uniform field plus a dipole); dirichlet: phi = H0 y (error ~ (a/R)^2)");
+  prm.declare_entry(
+      "free space boundary", "dipole robin", Selection("dipole robin|dirichlet"),
+      "Free space outer condition: dipole robin: dphi/dr + phi/R = 2 H0 y/R (exact "
+      "for the uniform field plus a dipole); dirichlet: phi = H0 y (error ~ (a/R)^2)");
   prm.declare_entry("cylinder mesh size", "0.2", Anything(),
                     "Cell size on the circles, in cylinder radii");
   prm.declare_entry("gap cells", "3", Anything(),
                     "Cells across the narrowest point of a gap (cylinder-cylinder or wall)");
-  prm.declare_entry("mesh grading", "0.35", Anything(),
-                    "Growth of the cell size per unit distance from the circles");
+  prm.declare_entry("mesh grading", "0", Anything(),
+                    "Growth of the cell size per unit distance from the circles; 0 = the cylinder "
+                    "mesh size, i.e. h = hc (1 + d/a)");
   prm.declare_entry("max mesh size", "2", Anything(),
                     "Channel: largest cell size, in cylinder radii");
   prm.declare_entry("cutoff width", "1", Anything(),
@@ -87,7 +90,9 @@ FESettings parse_fe_parameters(dealii::ParameterHandler& prm) {
   fe.free_space_boundary = prm.get("free space boundary");
   fe.cylinder_mesh_size = in_range(prm, "cylinder mesh size", 0, 1, "(0, 1] radii");
   fe.gap_cells = in_range(prm, "gap cells", 0.999, 100, "[1, 100]");
-  fe.mesh_grading = in_range(prm, "mesh grading", 0.05, 2, "(0.05, 2]");
+  fe.mesh_grading = number(prm, "mesh grading");
+  if (fe.mesh_grading != 0 && !(fe.mesh_grading > 0.01 && fe.mesh_grading <= 2))
+    throw InputError("Magnetics/FE/mesh grading must be 0 or lie in (0.01, 2]");
   fe.max_mesh_size = in_range(prm, "max mesh size", 0, 1e6, "(0, 1e6] radii");
   fe.cutoff_width = in_range(prm, "cutoff width", 0, 100, "(0, 100] radii");
   fe.force_formula = prm.get("force formula");

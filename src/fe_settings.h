@@ -19,9 +19,9 @@ struct FESettings {
   double solver_tolerance = 1e-12;      // CG, relative to |rhs|
   double free_space_radius = 200.0;     // free space: outer circle radius in cylinder radii
   std::string free_space_boundary = "dipole robin"; // dipole robin | dirichlet
-  double cylinder_mesh_size = 0.2;      // cell size on the circles [radii]
-  double gap_cells = 3.0;               // cells across a narrow gap
-  double mesh_grading = 0.35;           // size growth per unit distance
+  double cylinder_mesh_size = 0.2;                  // cell size on the circles [radii]
+  double gap_cells = 3.0;                           // cells across a narrow gap
+  double mesh_grading = 0;              // size growth per unit distance; 0 = cylinder mesh size
   double max_mesh_size = 2.0;           // channel: largest cell [radii]
   double cutoff_width = 1.0;            // volume force: cut-off shell width [radii]
   std::string force_formula = "volume"; // volume | surface

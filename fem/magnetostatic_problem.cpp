@@ -1,0 +1,539 @@
+// The finite-element magnetostatic problem, in the style of deal.II's step-6:
+//   find phi with  int_Omega mu_r grad phi . grad v dx (+ int_Gamma phi v / R ds) = rhs(v),
+// mu_r = 1 in the fluid and 1 + chi_i in cylinder i (the factor mu0 divides out), with
+//   channel    : phi = H0 y on y = 0 and y = H, periodic in x (constraints);
+//   free space : Robin  d(phi)/dr + phi/R = 2 H0 (y - yc)/R on the circle r = R
+//                (exact for H0 (y - yc) + any 2D dipole, whose potential ~ sin/cos / r),
+//                or phi = H0 (y - yc) (Dirichlet, error ~ (a/R)^2).
+#include "fem/flux_jump_estimator.h"
+#include "fem/magnetostatics.h"
+#include "fem/maxwell_stress.h"
+#include "fem/mesh_generator.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/grid/grid_refinement.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/precondition.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <mpi.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace magchain::fem {
+
+using namespace dealii;
+
+namespace {
+
+// Trilinos (ML AMG) needs MPI; the command line does not start it, so start it once.
+void ensure_mpi_initialized() {
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (initialized)
+    return;
+  static int argc = 1;
+  static char name[] = "magchain";
+  static char* args[] = {name, nullptr};
+  static char** argv = args;
+  static Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+}
+
+std::vector<double> broadcast_susceptibility(const ProblemDescription& p) {
+  if (p.susceptibility.size() == 1)
+    return std::vector<double>(p.centers.size(), p.susceptibility.front());
+  return p.susceptibility;
+}
+
+// H, |H| and mu for the VTU file
+class FieldPostprocessor : public DataPostprocessor<2> {
+public:
+  void evaluate_scalar_field(const DataPostprocessorInputs::Scalar<2>& input,
+                             std::vector<Vector<double>>& out) const override {
+    for (unsigned int q = 0; q < input.solution_gradients.size(); ++q) {
+      out[q](0) = input.solution_gradients[q][0];
+      out[q](1) = input.solution_gradients[q][1];
+      out[q](2) = input.solution_gradients[q].norm();
+    }
+  }
+  std::vector<std::string> get_names() const override { return {"H", "H", "H_magnitude"}; }
+  std::vector<DataComponentInterpretation::DataComponentInterpretation>
+  get_data_component_interpretation() const override {
+    return {DataComponentInterpretation::component_is_part_of_vector,
+            DataComponentInterpretation::component_is_part_of_vector,
+            DataComponentInterpretation::component_is_scalar};
+  }
+  UpdateFlags get_needed_update_flags() const override { return update_gradients; }
+};
+
+double max_norm(const std::vector<Load>& loads) {
+  double m = 0;
+  for (const auto& l : loads)
+    m = std::max(m, std::hypot(l.force_x, l.force_y));
+  return m;
+}
+
+double force_difference(const std::vector<Load>& a, const std::vector<Load>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d = std::max(d, std::hypot(a[i].force_x - b[i].force_x, a[i].force_y - b[i].force_y));
+  const double scale = max_norm(a);
+  return scale > 0 ? d / scale : d;
+}
+
+} // namespace
+
+void validate(const ProblemDescription& p, const FEOptions& o) {
+  auto require = [](bool ok, const std::string& message) {
+    if (!ok)
+      throw FEInputError(message);
+  };
+  require(o.degree >= 1, "Magnetics/FE/degree must be an integer >= 1");
+  require(o.degree <= 6, "Magnetics/FE/degree must be <= 6");
+  require(o.linear_solver == "cg-amg" || o.linear_solver == "direct",
+          "Magnetics/FE/linear solver must be cg-amg or direct");
+  require(o.cylinder_mesh_size > 0 && o.cylinder_mesh_size <= 1,
+          "Magnetics/FE/cylinder mesh size must lie in (0, 1] radii");
+  require(o.gap_cells >= 1, "Magnetics/FE/gap cells must be >= 1");
+  require(o.mesh_grading == 0 || (o.mesh_grading > 0.01 && o.mesh_grading <= 2),
+          "Magnetics/FE/mesh grading must be 0 (= cylinder mesh size) or lie in (0.01, 2]");
+  require(o.cutoff_width > 0, "Magnetics/FE/cutoff width must be > 0");
+  require(o.refine_fraction > 0 && o.refine_fraction < 1,
+          "Magnetics/FE/refine fraction must lie in (0, 1)");
+  require(o.solver_tolerance > 0 && o.solver_tolerance < 1,
+          "Magnetics/FE/solver tolerance must lie in (0, 1)");
+  require(p.radius > 0, "Particles/radius must be > 0");
+  require(p.mu0 > 0, "Magnetics/vacuum permeability must be > 0");
+  require(p.susceptibility.size() == 1 || p.susceptibility.size() == p.centers.size(),
+          "Particles/susceptibility: give one value or one per cylinder");
+  for (double chi : p.susceptibility)
+    require(chi > -1, "Particles/susceptibility must be > -1 (mu = (1 + chi) mu0 > 0)");
+  const bool channel = p.geometry == Geometry::channel;
+  if (channel) {
+    require(p.length > 0 && p.height > 0, "Domain/length and Domain/height must be > 0");
+    require(p.length > 2 * p.radius, "Domain/length must exceed the cylinder diameter");
+  } else {
+    require(p.outer_radius > 2, "Magnetics/FE/free space radius must be > 2 cylinder radii");
+  }
+  for (std::size_t i = 0; i < p.centers.size(); ++i) {
+    const auto& c = p.centers[i];
+    const std::string which = "Particles/centers: cylinder " + std::to_string(i + 1);
+    if (channel)
+      require(c[1] - p.radius > 0 && c[1] + p.radius < p.height,
+              which + " crosses a channel wall (y - a <= 0 or y + a >= H)");
+    for (std::size_t j = 0; j < i; ++j) {
+      double dx = c[0] - p.centers[j][0];
+      if (channel)
+        dx -= p.length * std::round(dx / p.length);
+      require(std::hypot(dx, c[1] - p.centers[j][1]) > 2 * p.radius,
+              "Particles/centers: cylinders " + std::to_string(j + 1) + " and " +
+                  std::to_string(i + 1) + " overlap (centre distance <= 2 a)");
+    }
+  }
+}
+
+struct MagnetostaticSolver::Impl {
+  Impl(const ProblemDescription& p, const FEOptions& o)
+      : problem(p), options(o), chi(broadcast_susceptibility(p)), fe(o.degree),
+        mapping(o.mapping_degree > 0 ? o.mapping_degree : o.degree + 1), dof_handler(tria) {
+    mu_relative.push_back(1.0);
+    for (double c : chi)
+      mu_relative.push_back(1.0 + c);
+  }
+
+  ProblemDescription problem;
+  FEOptions options;
+  std::vector<double> chi, mu_relative; // mu_relative[material id]
+  Triangulation<2> tria;
+  FE_Q<2> fe;
+  MappingQ<2> mapping;
+  DoFHandler<2> dof_handler;
+  AffineConstraints<double> constraints;
+  SparsityPattern sparsity;
+  SparseMatrix<double> matrix;
+  Vector<double> solution, rhs;
+  FittedMesh mesh;
+  // mesh reuse: centres (mesh frame) when the mesh was generated and now
+  std::vector<std::array<double, 2>> generated_centers;
+  bool has_mesh = false;
+
+  bool periodic() const { return problem.geometry == Geometry::channel; }
+
+  void setup_system() {
+    dof_handler.distribute_dofs(fe);
+    constraints.clear();
+    DoFTools::make_hanging_node_constraints(dof_handler, constraints);
+    const double H0 = problem.applied_field;
+    if (periodic()) {
+      std::vector<GridTools::PeriodicFacePair<DoFHandler<2>::cell_iterator>> pairs;
+      GridTools::collect_periodic_faces(dof_handler, boundary_ids::left, boundary_ids::right, 0,
+                                        pairs);
+      DoFTools::make_periodicity_constraints<2, 2>(pairs, constraints);
+      // phi = H0 y on both walls: 0 at y = 0, H0 H at y = H
+      const ScalarFunctionFromFunctionObject<2> wall_potential(
+          [H0](const Point<2>& x) { return H0 * x[1]; });
+      VectorTools::interpolate_boundary_values(mapping, dof_handler, boundary_ids::bottom,
+                                               wall_potential, constraints);
+      VectorTools::interpolate_boundary_values(mapping, dof_handler, boundary_ids::top,
+                                               wall_potential, constraints);
+    } else if (problem.free_space_boundary == FreeSpaceBoundary::dirichlet) {
+      const double yc = mesh.cluster_center[1];
+      const ScalarFunctionFromFunctionObject<2> far_potential(
+          [H0, yc](const Point<2>& x) { return H0 * (x[1] - yc); });
+      VectorTools::interpolate_boundary_values(mapping, dof_handler, boundary_ids::outer,
+                                               far_potential, constraints);
+    }
+    constraints.close();
+    DynamicSparsityPattern dsp(dof_handler.n_dofs());
+    DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
+    sparsity.copy_from(dsp);
+    matrix.reinit(sparsity);
+    solution.reinit(dof_handler.n_dofs());
+    rhs.reinit(dof_handler.n_dofs());
+  }
+
+  void assemble_system() {
+    matrix = 0;
+    rhs = 0;
+    const QGauss<2> quadrature(fe.degree + 1);
+    const QGauss<1> face_quadrature(fe.degree + 1);
+    FEValues<2> fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
+    FEFaceValues<2> fe_face_values(mapping, fe, face_quadrature,
+                                   update_values | update_quadrature_points | update_JxW_values);
+    const unsigned int n = fe.n_dofs_per_cell();
+    FullMatrix<double> cell_matrix(n, n);
+    Vector<double> cell_rhs(n);
+    std::vector<types::global_dof_index> dofs(n);
+    const bool robin =
+        !periodic() && problem.free_space_boundary == FreeSpaceBoundary::dipole_robin;
+    const double R = mesh.outer_radius, H0 = problem.applied_field, yc = mesh.cluster_center[1];
+    for (const auto& cell : dof_handler.active_cell_iterators()) {
+      fe_values.reinit(cell);
+      cell_matrix = 0;
+      cell_rhs = 0;
+      const double mu = mu_relative[cell->material_id()];
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int j = 0; j <= i; ++j)
+            cell_matrix(i, j) +=
+                mu * fe_values.shape_grad(i, q) * fe_values.shape_grad(j, q) * fe_values.JxW(q);
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = i + 1; j < n; ++j)
+          cell_matrix(i, j) = cell_matrix(j, i);
+      if (robin)
+        for (const unsigned int f : cell->face_indices())
+          if (cell->at_boundary(f) && cell->face(f)->boundary_id() == boundary_ids::outer) {
+            fe_face_values.reinit(cell, f);
+            for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
+              const double g = 2 * H0 * (fe_face_values.quadrature_point(q)[1] - yc) / R;
+              for (unsigned int i = 0; i < n; ++i) {
+                const double vi = fe_face_values.shape_value(i, q) * fe_face_values.JxW(q);
+                cell_rhs(i) += g * vi;
+                for (unsigned int j = 0; j < n; ++j)
+                  cell_matrix(i, j) += vi * fe_face_values.shape_value(j, q) / R;
+              }
+            }
+          }
+      cell->get_dof_indices(dofs);
+      constraints.distribute_local_to_global(cell_matrix, cell_rhs, dofs, matrix, rhs);
+    }
+  }
+
+  unsigned int solve_linear_system() {
+    unsigned int iterations = 0;
+    if (options.linear_solver == "direct") {
+      SparseDirectUMFPACK direct;
+      direct.initialize(matrix);
+      direct.vmult(solution, rhs);
+    } else {
+      ensure_mpi_initialized();
+      TrilinosWrappers::PreconditionAMG amg;
+      TrilinosWrappers::PreconditionAMG::AdditionalData data;
+      data.elliptic = true;
+      data.higher_order_elements = fe.degree > 1;
+      data.smoother_sweeps = 2;
+      data.aggregation_threshold = 0.02;
+      amg.initialize(matrix, data);
+      SolverControl control(10000, options.solver_tolerance * rhs.l2_norm());
+      SolverCG<Vector<double>> cg(control);
+      cg.solve(matrix, solution, rhs, amg);
+      iterations = control.last_step();
+    }
+    constraints.distribute(solution);
+    return iterations;
+  }
+
+  CutoffFunction cutoff() const {
+    return CutoffFunction(mesh.centers, problem.radius, options.cutoff_width * problem.radius,
+                          periodic(), problem.length, problem.height);
+  }
+
+  double field_energy() const {
+    const QGauss<2> quadrature(fe.degree + 1);
+    FEValues<2> fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
+    std::vector<Tensor<1, 2>> grad(quadrature.size());
+    double energy = 0;
+    for (const auto& cell : dof_handler.active_cell_iterators()) {
+      fe_values.reinit(cell);
+      fe_values.get_function_gradients(solution, grad);
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        energy += mu_relative[cell->material_id()] * grad[q].norm_square() * fe_values.JxW(q);
+    }
+    return problem.mu0 * energy;
+  }
+
+  void write_vtu(const std::string& file) const {
+    FieldPostprocessor field;
+    Vector<float> mu(tria.n_active_cells()), material(tria.n_active_cells());
+    for (const auto& cell : tria.active_cell_iterators()) {
+      mu[cell->active_cell_index()] = problem.mu0 * mu_relative[cell->material_id()];
+      material[cell->active_cell_index()] = cell->material_id();
+    }
+    DataOut<2> data_out;
+    data_out.attach_dof_handler(dof_handler);
+    data_out.add_data_vector(solution, "phi");
+    data_out.add_data_vector(solution, field);
+    data_out.add_data_vector(mu, "mu");
+    data_out.add_data_vector(material, "material_id");
+    data_out.build_patches(mapping, fe.degree, DataOut<2>::curved_inner_cells);
+    std::ofstream out(file);
+    if (!out)
+      throw std::runtime_error("cannot write VTU file '" + file + "'");
+    data_out.write_vtu(out);
+  }
+
+  // Moves every vertex by u(x) = sum_i d_i g_i(x), g_i the partition-of-unity cut-off
+  // (1 on and inside circle i, 0 on the others, the walls and the periodic cut).
+  void move_mesh(const std::vector<std::array<double, 2>>& new_centers) {
+    double clearance = 1e300;
+    if (periodic())
+      for (const auto& c : mesh.centers)
+        clearance =
+            std::min(clearance, std::abs(std::remainder(mesh.periodic_cut - c[0], problem.length)) -
+                                    problem.radius);
+    const double width =
+        std::min(options.cutoff_width * problem.radius, 0.9 * std::max(clearance, 0.0));
+    const CutoffFunction g(mesh.centers, problem.radius, width, periodic(), problem.length,
+                           problem.height);
+    std::vector<bool> moved(tria.n_vertices(), false);
+    for (const auto& cell : tria.active_cell_iterators())
+      for (const unsigned int v : cell->vertex_indices()) {
+        const unsigned int k = cell->vertex_index(v);
+        if (moved[k])
+          continue;
+        moved[k] = true;
+        Point<2>& x = cell->vertex(v);
+        Tensor<1, 2> u;
+        const unsigned int m = cell->material_id();
+        for (unsigned int i = 0; i < mesh.centers.size(); ++i) {
+          Tensor<1, 2> d;
+          d[0] = new_centers[i][0] - mesh.centers[i][0];
+          d[1] = new_centers[i][1] - mesh.centers[i][1];
+          Tensor<1, 2> grad;
+          const double r = g.offset(i, x).norm();
+          const double weight =
+              (m == i + 1 || r <= problem.radius * (1 + 1e-12)) ? 1.0 : g.value(i, x, grad);
+          u += weight * d;
+        }
+        x += u;
+      }
+    // interior vertices of a cylinder moved rigidly; interface vertices too (weight 1)
+    mesh.centers = new_centers;
+    attach_circle_manifolds(mesh, tria);
+  }
+
+  // The new centres in the mesh frame (periodic images chosen next to the old ones).
+  std::vector<std::array<double, 2>>
+  to_mesh_frame(const std::vector<std::array<double, 2>>& c) const {
+    std::vector<std::array<double, 2>> out = c;
+    if (periodic())
+      for (std::size_t i = 0; i < c.size(); ++i)
+        out[i][0] =
+            mesh.centers[i][0] + std::remainder(c[i][0] - mesh.centers[i][0], problem.length);
+    return out;
+  }
+
+  // Largest relative change, since the mesh was generated, of any gap between two
+  // surfaces or between a surface and a wall; infinity if a cylinder approaches the cut.
+  double mesh_strain(const std::vector<std::array<double, 2>>& c) const {
+    const double a = problem.radius;
+    double strain = 0;
+    const auto& c0 = generated_centers;
+    auto gap = [&](const std::vector<std::array<double, 2>>& x, std::size_t i, std::size_t j) {
+      double dx = x[j][0] - x[i][0];
+      if (periodic())
+        dx = std::remainder(dx, problem.length);
+      return std::hypot(dx, x[j][1] - x[i][1]) - 2 * a;
+    };
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const double di = std::hypot(c[i][0] - c0[i][0], c[i][1] - c0[i][1]);
+      for (std::size_t j = i + 1; j < c.size(); ++j) {
+        const double g0 = gap(c0, i, j);
+        if (g0 < 4 * a)
+          strain = std::max(strain, std::abs(gap(c, i, j) - g0) / g0);
+      }
+      if (periodic()) {
+        const double wall0 = std::min(c0[i][1], problem.height - c0[i][1]) - a;
+        const double wall = std::min(c[i][1], problem.height - c[i][1]) - a;
+        strain = std::max(strain, std::abs(wall - wall0) / wall0);
+        const double cut =
+            std::abs(std::remainder(mesh.periodic_cut - c[i][0], problem.length)) - a;
+        if (cut < 0.05 * a || c[i][0] < mesh.periodic_cut ||
+            c[i][0] > mesh.periodic_cut + problem.length)
+          return 1e300;
+      }
+      // displacement large compared with the cylinder mesh size: regenerate too
+      strain = std::max(strain, di / (4 * options.cylinder_mesh_size * a));
+    }
+    return strain;
+  }
+};
+
+MagnetostaticSolver::MagnetostaticSolver(const ProblemDescription& problem,
+                                         const FEOptions& options)
+    : impl((validate(problem, options), std::make_unique<Impl>(problem, options))) {}
+
+MagnetostaticSolver::~MagnetostaticSolver() = default;
+
+void MagnetostaticSolver::set_vtu_file(const std::string& file) {
+  impl->options.vtu_file = file;
+}
+
+MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<double, 2>>& centers) {
+  Impl& s = *impl;
+  if (centers.size() != s.problem.centers.size())
+    throw FEInputError("Particles/centers: the number of cylinders changed");
+  ProblemDescription moved = s.problem;
+  moved.centers = centers;
+  validate(moved, s.options);
+
+  Timer total;
+  MagnetostaticResult result;
+  Timer timer;
+  bool reuse = false;
+  if (s.has_mesh && s.options.reuse_mesh) {
+    const auto frame = s.to_mesh_frame(centers);
+    const double strain = s.mesh_strain(frame);
+    std::ostringstream why;
+    why.precision(3);
+    if (strain <= s.options.reuse_strain) {
+      s.move_mesh(frame);
+      reuse = true;
+      why << "reused (mesh strain " << strain << " <= " << s.options.reuse_strain << ")";
+    } else {
+      why << "regenerated (mesh strain " << (strain > 1e299 ? INFINITY : strain) << " > "
+          << s.options.reuse_strain << ")";
+    }
+    result.mesh_decision = why.str();
+  } else {
+    result.mesh_decision = "generated";
+  }
+  if (!reuse) {
+    s.dof_handler.clear();
+    s.mesh = generate_fitted_mesh(moved, s.options, s.tria);
+    s.generated_centers = s.mesh.centers;
+    s.has_mesh = true;
+    if (s.periodic()) {
+      std::vector<GridTools::PeriodicFacePair<Triangulation<2>::cell_iterator>> pairs;
+      GridTools::collect_periodic_faces(s.tria, boundary_ids::left, boundary_ids::right, 0, pairs);
+      s.tria.add_periodicity(pairs);
+    }
+  }
+  result.remeshed = !reuse;
+  result.wall_times[reuse ? "mesh move" : "mesh generation"] = timer.wall_time();
+  result.periodic_cut = s.mesh.periodic_cut;
+
+  const unsigned int cycles = reuse ? 0 : s.options.refinement_cycles;
+  for (unsigned int cycle = 0; cycle <= cycles; ++cycle) {
+    CycleStats stats;
+    stats.cycle = cycle;
+    if (cycle > 0) {
+      timer.restart();
+      const Vector<float> eta =
+          flux_jump_estimate(s.mapping, s.dof_handler, s.solution, s.mu_relative);
+      GridRefinement::refine_and_coarsen_fixed_fraction(s.tria, eta, s.options.refine_fraction,
+                                                        0.0);
+      s.tria.execute_coarsening_and_refinement();
+      result.wall_times["estimate+refine"] += timer.wall_time();
+    }
+    timer.restart();
+    if (cycle > 0 || !reuse || s.dof_handler.n_dofs() == 0)
+      s.setup_system();
+    result.wall_times["setup"] += timer.wall_time();
+    timer.restart();
+    s.assemble_system();
+    result.wall_times["assemble"] += timer.wall_time();
+    timer.restart();
+    stats.cg_iterations = s.solve_linear_system();
+    result.wall_times["solve"] += timer.wall_time();
+    timer.restart();
+    const ForceIntegrals forces = maxwell_stress_forces(s.mapping, s.dof_handler, s.solution,
+                                                        s.cutoff(), s.problem.mu0, centers.size());
+    result.wall_times["forces"] += timer.wall_time();
+    stats.cells = s.tria.n_active_cells();
+    stats.dofs = s.dof_handler.n_dofs();
+    stats.force_difference = force_difference(forces.volume, forces.surface);
+    result.volume_loads = forces.volume;
+    result.surface_loads = forces.surface;
+    result.cg_iterations += stats.cg_iterations;
+    if (s.options.verbose)
+      std::cerr << "fe: cycle " << cycle << ": " << stats.cells << " cells, " << stats.dofs
+                << " dofs, " << stats.cg_iterations
+                << " CG iterations, |F_vol - F_surf|/|F| = " << stats.force_difference << "\n";
+    result.cycles.push_back(stats);
+  }
+  result.dofs = s.dof_handler.n_dofs();
+  result.cells = s.tria.n_active_cells();
+  result.force_difference = result.cycles.back().force_difference;
+  const bool volume = s.options.force_formula == ForceFormula::volume;
+  result.loads = volume ? result.volume_loads : result.surface_loads;
+  result.method = volume ? "fe-volume" : "fe-surface";
+
+  timer.restart();
+  result.field_energy = s.field_energy();
+  for (const auto& p : s.options.field_points) {
+    Point<2> x(p[0], p[1]);
+    if (s.periodic())
+      x[0] = s.mesh.periodic_cut +
+             std::fmod(std::fmod(x[0] - s.mesh.periodic_cut, s.problem.length) + s.problem.length,
+                       s.problem.length);
+    const Tensor<1, 2> H = VectorTools::point_gradient(s.mapping, s.dof_handler, s.solution, x);
+    result.field_samples.push_back({{H[0], H[1]}});
+  }
+  if (!s.options.vtu_file.empty())
+    s.write_vtu(s.options.vtu_file);
+  result.wall_times["output"] = timer.wall_time();
+  result.wall_time = total.wall_time();
+  return result;
+}
+
+MagnetostaticResult solve_magnetostatics(const ProblemDescription& problem,
+                                         const FEOptions& options) {
+  MagnetostaticSolver solver(problem, options);
+  return solver.solve(problem.centers);
+}
+
+} // namespace magchain::fem

@@ -1,0 +1,137 @@
+// Plain-data interface of the deal.II finite-element magnetostatic solver (fem/).
+//
+// Problem: div(mu grad phi) = 0, mu = mu0 in the fluid and beta mu0 = (1 + chi) mu0 in
+// each cylinder, H = grad phi, on a conforming all-quad mesh fitted to the cylinders.
+//   channel    : [x0, x0 + L] x [0, H], periodic in x, phi = 0 at y = 0, H0 H at y = H;
+//   free space : a disc of radius R around the cluster, with the dipole far-field
+//                (Robin) condition d(phi)/dr + phi/R = 2 H0 (y - yc)/R, exact for the
+//                uniform field plus any dipole (the n = 1 multipole), or phi = H0 y.
+// Returns force and torque per unit depth on each cylinder from the Maxwell stress
+// T = mu0 (H (x) H - |H|^2/2 I) of the fluid, by the surface integral and the volume
+// (cut-off) form. No deal.II type appears here: the caller passes plain data.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace magchain::fem {
+
+/// Invalid geometry or options (overlapping cylinders, degree 0, ...).
+class FEInputError : public std::invalid_argument {
+public:
+  explicit FEInputError(const std::string& message) : std::invalid_argument(message) {}
+};
+
+enum class Geometry { channel, free_space };
+enum class FreeSpaceBoundary { dipole_robin, dirichlet };
+enum class ForceFormula { volume, surface };
+
+struct ProblemDescription {
+  Geometry geometry = Geometry::channel;
+  double length = 0.01;  // channel: periodic length L [m]
+  double height = 0.025; // channel: wall distance H [m]
+  // free space: outer boundary radius (disc) in cylinder radii, from the cluster centre
+  // plus the cluster extent
+  double outer_radius = 100.0;
+  FreeSpaceBoundary free_space_boundary = FreeSpaceBoundary::dipole_robin;
+
+  double radius = 0.00125;                    // a [m]
+  std::vector<std::array<double, 2>> centers; // [m]
+  std::vector<double> susceptibility;         // chi per cylinder (one value broadcast)
+  double applied_field = 1.0;                 // H0 [A/m] along y
+  double mu0 = 4.0e-7 * 3.14159265358979323846;
+};
+
+struct FEOptions {
+  unsigned int degree = 2;         // FE_Q degree (>= 1)
+  unsigned int mapping_degree = 0; // MappingQ degree; 0 = degree + 1
+  unsigned int refinement_cycles = 0;
+  double refine_fraction = 0.3;         // fraction of the estimated error refined per cycle
+  std::string linear_solver = "cg-amg"; // cg-amg | direct
+  double solver_tolerance = 1e-12;      // CG: relative to |rhs|
+  // Mesh sizes of the generated mesh in cylinder radii (after gmsh's quad subdivision).
+  double cylinder_mesh_size = 0.2; // on the circles
+  double gap_cells = 3.0;          // cells across the narrowest gap between surfaces
+  // size growth per unit distance from the circles; 0 = cylinder_mesh_size, i.e.
+  // h(d) = hc (1 + d/a): the relative resolution of the dipole far field is then hc/a
+  double mesh_grading = 0;
+  double max_mesh_size = 2.0; // cap (channel); free space: R/4
+  double cutoff_width = 1.0;  // volume force: shell width of the cut-off in radii
+  ForceFormula force_formula = ForceFormula::volume; // the one reported as "loads"
+  std::string vtu_file;                              // empty: no VTU output
+  bool verbose = false;                              // per-cycle lines on stderr
+  std::vector<std::array<double, 2>> field_points;   // H is sampled there (results)
+  double reuse_strain = 0.2; // mesh reuse: max relative change of a gap since generation
+  bool reuse_mesh = true;
+};
+
+struct Load {
+  double force_x = 0, force_y = 0, torque_z = 0;
+};
+
+struct CycleStats {
+  unsigned int cycle = 0;
+  unsigned int cells = 0;
+  unsigned int dofs = 0;
+  unsigned int cg_iterations = 0;
+  double estimated_error = 0;  // flux-jump estimator, sqrt(sum eta_K^2)
+  double force_difference = 0; // max |F_vol - F_surf| / max |F_vol|
+};
+
+struct MagnetostaticResult {
+  std::vector<Load> loads;                          // by options.force_formula
+  std::vector<Load> volume_loads;                   // F = -int_fluid T : grad g
+  std::vector<Load> surface_loads;                  // F = int_dC T n ds (fluid side)
+  std::string method;                               // "fe-volume" or "fe-surface"
+  double force_difference = 0;                      // max_i |F_vol,i - F_surf,i| / max_i |F_vol,i|
+  double field_energy = 0;                          // int mu |grad phi|^2 over the domain [J/m]
+  std::vector<std::array<double, 2>> field_samples; // H at options.field_points
+  std::vector<CycleStats> cycles;
+  unsigned int dofs = 0, cells = 0, cg_iterations = 0;
+  double periodic_cut = 0;                  // channel: x0 of the mesh [x0, x0 + L]
+  bool remeshed = true;                     // false: the previous mesh was moved and reused
+  std::string mesh_decision;                // why the mesh was (re)generated or reused
+  std::map<std::string, double> wall_times; // stage -> seconds
+  double wall_time = 0;
+};
+
+/// Checks the description and options; throws FEInputError with a one-line message.
+void validate(const ProblemDescription& problem, const FEOptions& options);
+
+/// A solver kept across calls: the first solve() generates (and adaptively refines) the
+/// mesh; later calls with moved cylinders reuse it, moving the vertices with the
+/// cylinders (smooth partition-of-unity displacement, interface vertices rigidly), while
+/// every gap and wall distance changed by less than options.reuse_strain of itself since
+/// the mesh was generated; otherwise the mesh is regenerated. The decision and its cost
+/// are in the result (remeshed, wall_times).
+class MagnetostaticSolver {
+public:
+  MagnetostaticSolver(const ProblemDescription& problem, const FEOptions& options);
+  ~MagnetostaticSolver();
+  MagnetostaticSolver(const MagnetostaticSolver&) = delete;
+  MagnetostaticSolver& operator=(const MagnetostaticSolver&) = delete;
+  /// Forces for cylinders at `centers` (same count, radius and chi as the problem).
+  MagnetostaticResult solve(const std::vector<std::array<double, 2>>& centers);
+  /// VTU file of the next solve() (empty: none).
+  void set_vtu_file(const std::string& file);
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+
+/// Mesh, solve (with options.refinement_cycles adaptive cycles) and forces, from scratch.
+MagnetostaticResult solve_magnetostatics(const ProblemDescription& problem,
+                                         const FEOptions& options);
+
+/// Exact single cylinder in free space (uniform H0 along y): interior field factor
+/// 2 / (1 + beta) (H inside = 2 H0 / (1 + beta) e_y).
+inline double single_cylinder_interior_factor(double chi) {
+  return 2.0 / (2.0 + chi);
+}
+
+} // namespace magchain::fem

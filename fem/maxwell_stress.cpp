@@ -1,0 +1,156 @@
+#include "fem/maxwell_stress.h"
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+
+#include <cmath>
+
+namespace magchain::fem {
+
+using dealii::Point;
+using dealii::Tensor;
+
+namespace {
+// C^2 step: 1 for t <= 0, 0 for t >= 1, 1 - (10 t^3 - 15 t^4 + 6 t^5) between.
+double smooth_step(double t, double& derivative) {
+  if (t <= 0 || t >= 1) {
+    derivative = 0;
+    return t <= 0 ? 1 : 0;
+  }
+  derivative = -30 * t * t * (1 - t) * (1 - t);
+  return 1 - t * t * t * (10 - 15 * t + 6 * t * t);
+}
+
+// T n with T = mu0 (H (x) H - |H|^2/2 I)
+Tensor<1, 2> stress_times(const Tensor<1, 2>& H, const Tensor<1, 2>& n, double mu0) {
+  return mu0 * ((H * n) * H - 0.5 * (H * H) * n);
+}
+} // namespace
+
+CutoffFunction::CutoffFunction(const std::vector<std::array<double, 2>>& centers_, double radius_,
+                               double shell_width, bool periodic_, double length_, double height)
+    : centers(centers_), radius(radius_), width(centers_.size(), shell_width), periodic(periodic_),
+      length(length_) {
+  for (std::size_t i = 0; i < centers.size(); ++i) {
+    if (periodic) {
+      // clear of both walls, and of its own periodic image
+      const double wall = std::min(centers[i][1], height - centers[i][1]) - radius;
+      width[i] = std::min({width[i], 0.9 * wall, 0.45 * length - radius});
+    }
+    if (width[i] <= 0)
+      throw FEInputError("Particles/centers: cylinder " + std::to_string(i + 1) +
+                         " touches a wall; no room for the force cut-off");
+  }
+}
+
+Tensor<1, 2> CutoffFunction::offset(unsigned int i, const Point<2>& x) const {
+  Tensor<1, 2> d;
+  d[0] = x[0] - centers[i][0];
+  d[1] = x[1] - centers[i][1];
+  if (periodic)
+    d[0] -= length * std::round(d[0] / length);
+  return d;
+}
+
+double CutoffFunction::value(unsigned int i, const Point<2>& x, Tensor<1, 2>& gradient) const {
+  gradient = 0;
+  const Tensor<1, 2> di = offset(i, x);
+  const double ri = di.norm();
+  const double si = ri - radius;
+  if (si >= width[i])
+    return 0;
+  double dS;
+  const double S = smooth_step(si / width[i], dS);
+  const Tensor<1, 2> grad_si = di / ri;
+  // partition of unity with weights w_k = s_k^-2
+  double W = 0;
+  Tensor<1, 2> grad_W;
+  double wi = 0;
+  Tensor<1, 2> grad_wi;
+  for (unsigned int k = 0; k < centers.size(); ++k) {
+    const Tensor<1, 2> dk = offset(k, x);
+    const double rk = dk.norm();
+    const double sk = std::max(rk - radius, 1e-14 * radius);
+    const double wk = 1.0 / (sk * sk);
+    const Tensor<1, 2> grad_wk = (-2.0 / (sk * sk * sk)) * (dk / rk);
+    W += wk;
+    grad_W += grad_wk;
+    if (k == i) {
+      wi = wk;
+      grad_wi = grad_wk;
+    }
+  }
+  const double R = wi / W;
+  const Tensor<1, 2> grad_R = (grad_wi * W - wi * grad_W) / (W * W);
+  gradient = (dS / width[i]) * R * grad_si + S * grad_R;
+  return S * R;
+}
+
+ForceIntegrals maxwell_stress_forces(const dealii::Mapping<2>& mapping,
+                                     const dealii::DoFHandler<2>& dof_handler,
+                                     const dealii::Vector<double>& solution,
+                                     const CutoffFunction& cutoff, double mu0,
+                                     unsigned int n_cylinders) {
+  ForceIntegrals result;
+  result.volume.resize(n_cylinders);
+  result.surface.resize(n_cylinders);
+  const auto& fe = dof_handler.get_fe();
+  const dealii::QGauss<2> cell_quadrature(fe.degree + 3);
+  const dealii::QGauss<1> face_quadrature(fe.degree + 2);
+  dealii::FEValues<2> fe_values(mapping, fe, cell_quadrature,
+                                dealii::update_gradients | dealii::update_quadrature_points |
+                                    dealii::update_JxW_values);
+  dealii::FEFaceValues<2> fe_face_values(
+      mapping, fe, face_quadrature,
+      dealii::update_gradients | dealii::update_quadrature_points | dealii::update_normal_vectors |
+          dealii::update_JxW_values);
+  std::vector<Tensor<1, 2>> H(cell_quadrature.size()), H_face(face_quadrature.size());
+
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    if (cell->material_id() != 0)
+      continue;
+    // surface: faces shared with a cylinder, traces from this (fluid) side
+    for (const unsigned int f : cell->face_indices()) {
+      if (cell->at_boundary(f) || cell->neighbor(f)->material_id() == 0)
+        continue;
+      const unsigned int i = cell->neighbor(f)->material_id() - 1;
+      fe_face_values.reinit(cell, f);
+      fe_face_values.get_function_gradients(solution, H_face);
+      for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
+        const Tensor<1, 2> n = -fe_face_values.normal_vector(q); // out of the cylinder
+        const Tensor<1, 2> t = stress_times(H_face[q], n, mu0) * fe_face_values.JxW(q);
+        const Tensor<1, 2> r = cutoff.offset(i, fe_face_values.quadrature_point(q));
+        result.surface[i].force_x += t[0];
+        result.surface[i].force_y += t[1];
+        result.surface[i].torque_z += r[0] * t[1] - r[1] * t[0];
+      }
+    }
+    // volume: cells inside some cut-off shell
+    std::vector<unsigned int> touching;
+    const double diameter = cell->diameter();
+    for (unsigned int i = 0; i < n_cylinders; ++i)
+      if (cutoff.offset(i, cell->center()).norm() - diameter < cutoff.support_radius(i))
+        touching.push_back(i);
+    if (touching.empty())
+      continue;
+    fe_values.reinit(cell);
+    fe_values.get_function_gradients(solution, H);
+    for (unsigned int q = 0; q < cell_quadrature.size(); ++q) {
+      const Point<2>& x = fe_values.quadrature_point(q);
+      for (const unsigned int i : touching) {
+        Tensor<1, 2> grad_g;
+        cutoff.value(i, x, grad_g);
+        if (grad_g.norm_square() == 0)
+          continue;
+        const Tensor<1, 2> t = -stress_times(H[q], grad_g, mu0) * fe_values.JxW(q);
+        const Tensor<1, 2> r = cutoff.offset(i, x);
+        result.volume[i].force_x += t[0];
+        result.volume[i].force_y += t[1];
+        result.volume[i].torque_z += r[0] * t[1] - r[1] * t[0];
+      }
+    }
+  }
+  return result;
+}
+
+} // namespace magchain::fem

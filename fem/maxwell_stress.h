@@ -1,0 +1,56 @@
+// Force and torque per unit depth on each cylinder from the Maxwell stress of the fluid,
+//   T = mu0 (H (x) H - |H|^2/2 I),  H = grad phi,
+// by two formulas:
+//   surface : F_i = int_{dC_i} T n ds, n out of the cylinder, traces from the fluid side;
+//   volume  : F_i = -int_fluid T grad(g_i) dx, tau_i = -int_fluid (x - c_i) x (T grad g_i) dx,
+// which follows from div T = 0 in the fluid for any g_i = 1 on dC_i, 0 on every other
+// surface: it is a smooth (superconvergent, ~h^{2p}) functional of the FE field.
+#pragma once
+
+#include "fem/magnetostatics.h"
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/mapping.h>
+#include <deal.II/lac/vector.h>
+
+#include <vector>
+
+namespace magchain::fem {
+
+/// The smooth cut-off g_i: a partition of unity between the cylinders,
+///   g_i = S(s_i / w_i) * s_i^-2 / sum_k s_k^-2,  s_k = |x - c_k| - a (surface distance),
+/// with S a C^2 step (1 at 0, 0 at 1) and w_i the shell width, shrunk to keep clear of
+/// the channel walls. g_i = 1 on dC_i and 0 on the other circles and the walls.
+/// Distances are periodic (minimum image) in a channel.
+class CutoffFunction {
+public:
+  CutoffFunction(const std::vector<std::array<double, 2>>& centers, double radius,
+                 double shell_width, bool periodic, double length, double height);
+  /// g_i(x) and grad g_i(x).
+  double value(unsigned int i, const dealii::Point<2>& x, dealii::Tensor<1, 2>& gradient) const;
+  /// x - c_i (minimum image).
+  dealii::Tensor<1, 2> offset(unsigned int i, const dealii::Point<2>& x) const;
+  double support_radius(unsigned int i) const { return radius + width[i]; }
+
+private:
+  std::vector<std::array<double, 2>> centers;
+  double radius;
+  std::vector<double> width;
+  bool periodic;
+  double length;
+};
+
+struct ForceIntegrals {
+  std::vector<Load> volume, surface;
+};
+
+/// Both force formulas; `mu_relative[i]` is 1 + chi_i (material i + 1), fluid material 0.
+ForceIntegrals maxwell_stress_forces(const dealii::Mapping<2>& mapping,
+                                     const dealii::DoFHandler<2>& dof_handler,
+                                     const dealii::Vector<double>& solution,
+                                     const CutoffFunction& cutoff, double mu0,
+                                     unsigned int n_cylinders);
+
+} // namespace magchain::fem

@@ -1,0 +1,310 @@
+#include "fem/mesh_generator.h"
+
+#include <deal.II/base/timer.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <gmsh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace magchain::fem {
+
+using dealii::Point;
+
+namespace {
+
+double wrap(double dx, double length) {
+  return dx - length * std::round(dx / length);
+}
+
+// gmsh keeps global state: one model per call, always finalised (also on errors).
+struct GmshSession {
+  GmshSession() {
+    gmsh::initialize(0, nullptr, false);
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::option::setNumber("General.Verbosity", 1);
+    gmsh::model::add("magchain");
+  }
+  ~GmshSession() { gmsh::finalize(); }
+};
+
+// A narrow gap between two surfaces (cylinder-cylinder or cylinder-wall): the mesh size
+// at its midpoint is gap / gap_cells.
+struct GapPoint {
+  double x, y, size;
+};
+
+std::vector<GapPoint> narrow_gaps(const ProblemDescription& p,
+                                  const std::vector<std::array<double, 2>>& c, const FEOptions& o) {
+  const double a = p.radius;
+  const double hc = o.cylinder_mesh_size * a;
+  std::vector<GapPoint> gaps;
+  auto add = [&](double x, double y, double gap) {
+    const double size = gap / o.gap_cells;
+    if (size < hc)
+      gaps.push_back({x, y, size});
+  };
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    for (std::size_t j = i + 1; j < c.size(); ++j) {
+      double dx = c[j][0] - c[i][0];
+      if (p.geometry == Geometry::channel)
+        dx = wrap(dx, p.length);
+      const double dy = c[j][1] - c[i][1];
+      const double d = std::hypot(dx, dy);
+      const double gap = d - 2 * a;
+      // the midpoint of the gap, on the line of centres
+      add(c[i][0] + 0.5 * dx, c[i][1] + 0.5 * dy, gap);
+    }
+    if (p.geometry == Geometry::channel) {
+      add(c[i][0], 0.5 * (c[i][1] - a), c[i][1] - a);
+      add(c[i][0], 0.5 * (c[i][1] + a + p.height), p.height - c[i][1] - a);
+    }
+  }
+  return gaps;
+}
+
+} // namespace
+
+double choose_periodic_cut(const ProblemDescription& p) {
+  const double L = p.length, a = p.radius;
+  double best = -1e300, best_x = 0;
+  const int samples = 2000;
+  for (int k = 0; k < samples; ++k) {
+    const double x = L * k / samples;
+    double clearance = 1e300;
+    for (const auto& c : p.centers)
+      clearance = std::min(clearance, std::abs(wrap(x - c[0], L)) - a);
+    if (clearance > best + 1e-12 * L) {
+      best = clearance;
+      best_x = x;
+    }
+  }
+  if (best < 0.02 * a)
+    throw FEInputError("Particles/centers: the cylinders cover every x of the channel; no "
+                       "periodic cut of the mesh avoids them");
+  return best_x;
+}
+
+FittedMesh generate_fitted_mesh(const ProblemDescription& p, const FEOptions& o,
+                                dealii::Triangulation<2>& tria) {
+  dealii::Timer timer;
+  FittedMesh mesh;
+  const double a = p.radius;
+  const std::size_t n = p.centers.size();
+  const bool channel = p.geometry == Geometry::channel;
+
+  // Centres in the mesh frame: channel [x0, x0 + L); free space as given.
+  mesh.centers = p.centers;
+  if (channel) {
+    mesh.periodic_cut = choose_periodic_cut(p);
+    for (auto& c : mesh.centers) {
+      c[0] = mesh.periodic_cut +
+             std::fmod(std::fmod(c[0] - mesh.periodic_cut, p.length) + p.length, p.length);
+    }
+  } else {
+    double extent = 0;
+    for (const auto& c : mesh.centers) {
+      mesh.cluster_center[0] += c[0] / n;
+      mesh.cluster_center[1] += c[1] / n;
+    }
+    for (const auto& c : mesh.centers)
+      extent = std::max(extent,
+                        std::hypot(c[0] - mesh.cluster_center[0], c[1] - mesh.cluster_center[1]));
+    mesh.outer_radius = extent + p.outer_radius * a;
+  }
+
+  std::vector<std::vector<unsigned int>> quads; // gmsh node tags, counter-clockwise
+  std::vector<unsigned int> quad_material;
+  std::vector<Point<2>> vertices;
+  {
+    GmshSession session;
+    namespace occ = gmsh::model::occ;
+    const double L = p.length, H = p.height;
+    const int domain = channel ? occ::addRectangle(mesh.periodic_cut, 0, 0, L, H)
+                               : occ::addDisk(mesh.cluster_center[0], mesh.cluster_center[1], 0,
+                                              mesh.outer_radius, mesh.outer_radius);
+    gmsh::vectorpair tools;
+    for (const auto& c : mesh.centers)
+      tools.push_back({2, occ::addDisk(c[0], c[1], 0, a, a)});
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> out_map;
+    occ::fragment({{2, domain}}, tools, out, out_map);
+    occ::synchronize();
+
+    std::vector<int> disk(n), circle_curves;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (out_map[1 + i].size() != 1)
+        throw FEInputError("Particles/centers: cylinder " + std::to_string(i + 1) +
+                           " intersects another cylinder or the domain boundary");
+      disk[i] = out_map[1 + i][0].second;
+      gmsh::vectorpair boundary;
+      gmsh::model::getBoundary({{2, disk[i]}}, boundary, false, false);
+      for (const auto& b : boundary)
+        circle_curves.push_back(b.second);
+    }
+    std::vector<int> fluid;
+    for (const auto& e : out_map[0])
+      if (std::find(disk.begin(), disk.end(), e.second) == disk.end())
+        fluid.push_back(e.second);
+
+    if (channel) {
+      // matching nodes on x = x0 and x = x0 + L
+      gmsh::vectorpair curves;
+      gmsh::model::getEntities(curves, 1);
+      std::vector<int> left, right;
+      const double tol = 1e-3 * a; // getBoundingBox pads by ~1e-7
+      for (const auto& cv : curves) {
+        double x0, y0, z0, x1, y1, z1;
+        gmsh::model::getBoundingBox(1, cv.second, x0, y0, z0, x1, y1, z1);
+        if (std::abs(x0 - mesh.periodic_cut) < tol && std::abs(x1 - mesh.periodic_cut) < tol)
+          left.push_back(cv.second);
+        if (std::abs(x0 - mesh.periodic_cut - L) < tol &&
+            std::abs(x1 - mesh.periodic_cut - L) < tol)
+          right.push_back(cv.second);
+      }
+      if (left.size() != 1 || right.size() != 1)
+        throw std::runtime_error("gmsh: could not identify the periodic sides of the channel");
+      gmsh::model::mesh::setPeriodic(1, right, left,
+                                     {1, 0, 0, L, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+    }
+
+    // Mesh size: grows linearly with the distance from the circles (and from the
+    // midpoints of narrow gaps), capped. gmsh sizes are twice the final ones (the
+    // subdivision into quads halves every edge).
+    const double hc = o.cylinder_mesh_size * a;
+    const double grading = o.mesh_grading > 0 ? o.mesh_grading : o.cylinder_mesh_size;
+    const double hmax =
+        channel ? std::max(hc, o.max_mesh_size * a) : std::max(hc, 0.25 * mesh.outer_radius);
+    namespace field = gmsh::model::mesh::field;
+    const int distance = field::add("Distance");
+    field::setNumbers(distance, "CurvesList",
+                      std::vector<double>(circle_curves.begin(), circle_curves.end()));
+    field::setNumber(distance, "NumPointsPerCurve",
+                     std::max(100.0, std::ceil(4 * 2 * M_PI * a / hc)));
+    const int threshold = field::add("Threshold");
+    field::setNumber(threshold, "InField", distance);
+    field::setNumber(threshold, "SizeMin", 2 * hc);
+    field::setNumber(threshold, "SizeMax", 2 * hmax);
+    field::setNumber(threshold, "DistMin", 0);
+    field::setNumber(threshold, "DistMax", (hmax - hc) / grading);
+    std::vector<double> sizes{static_cast<double>(threshold)};
+    for (const auto& g : narrow_gaps(p, mesh.centers, o)) {
+      const int cone = field::add("MathEval");
+      std::ostringstream expr;
+      expr.precision(17);
+      expr << 2 * g.size << " + " << grading << " * Sqrt((x - " << g.x << ")^2 + (y - " << g.y
+           << ")^2)";
+      field::setString(cone, "F", expr.str());
+      sizes.push_back(cone);
+    }
+    const int size_field = field::add("Min");
+    field::setNumbers(size_field, "FieldsList", sizes);
+    field::setAsBackgroundMesh(size_field);
+
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+    gmsh::option::setNumber("Mesh.Algorithm", 6);
+    gmsh::option::setNumber("Mesh.RecombineAll", 1);
+    gmsh::option::setNumber("Mesh.SubdivisionAlgorithm", 1);
+    gmsh::option::setNumber("Mesh.ElementOrder", 1);
+    gmsh::model::mesh::generate(2);
+
+    std::vector<std::size_t> node_tags;
+    std::vector<double> coord, parametric;
+    gmsh::model::mesh::getNodes(node_tags, coord, parametric, -1, -1, false, false);
+    std::map<std::size_t, unsigned int> index;
+    for (std::size_t k = 0; k < node_tags.size(); ++k) {
+      index[node_tags[k]] = vertices.size();
+      vertices.emplace_back(coord[3 * k], coord[3 * k + 1]);
+    }
+    auto collect = [&](int surface, unsigned int material) {
+      std::vector<int> types;
+      std::vector<std::vector<std::size_t>> element_tags, element_nodes;
+      gmsh::model::mesh::getElements(types, element_tags, element_nodes, 2, surface);
+      for (std::size_t t = 0; t < types.size(); ++t) {
+        if (types[t] != 3)
+          throw std::runtime_error("gmsh produced a non-quadrilateral element (type " +
+                                   std::to_string(types[t]) + ")");
+        for (std::size_t e = 0; e + 3 < element_nodes[t].size(); e += 4) {
+          quads.push_back({index.at(element_nodes[t][e]), index.at(element_nodes[t][e + 1]),
+                           index.at(element_nodes[t][e + 2]), index.at(element_nodes[t][e + 3])});
+          quad_material.push_back(material);
+        }
+      }
+    };
+    for (int s : fluid)
+      collect(s, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      collect(disk[i], i + 1);
+  }
+
+  std::vector<dealii::CellData<2>> cells(quads.size());
+  for (std::size_t k = 0; k < quads.size(); ++k) {
+    // gmsh: counter-clockwise; deal.II: lexicographic (0, 1, 3, 2)
+    cells[k].vertices = {quads[k][0], quads[k][1], quads[k][3], quads[k][2]};
+    cells[k].material_id = quad_material[k];
+  }
+  dealii::SubCellData subcell_data;
+  dealii::GridTools::delete_unused_vertices(vertices, cells, subcell_data);
+  dealii::GridTools::invert_all_negative_measure_cells(vertices, cells);
+  dealii::GridTools::consistently_order_cells(cells);
+  tria.clear();
+  tria.create_triangulation(vertices, cells, subcell_data);
+
+  // Snap the interface and outer vertices onto the exact circles; set ids.
+  const double tol = 1e-6 * (channel ? std::min(p.length, p.height) : mesh.outer_radius);
+  for (const auto& cell : tria.active_cell_iterators()) {
+    for (const unsigned int f : cell->face_indices()) {
+      auto face = cell->face(f);
+      if (face->at_boundary()) {
+        const auto c = face->center();
+        if (channel) {
+          if (std::abs(c[1]) < tol)
+            face->set_boundary_id(boundary_ids::bottom);
+          else if (std::abs(c[1] - p.height) < tol)
+            face->set_boundary_id(boundary_ids::top);
+          else if (std::abs(c[0] - mesh.periodic_cut) < tol)
+            face->set_boundary_id(boundary_ids::left);
+          else if (std::abs(c[0] - mesh.periodic_cut - p.length) < tol)
+            face->set_boundary_id(boundary_ids::right);
+          else
+            throw std::runtime_error("mesh: boundary face off the channel sides");
+        } else {
+          face->set_boundary_id(boundary_ids::outer);
+          face->set_manifold_id(outer_manifold_id);
+          for (unsigned int v = 0; v < 2; ++v) {
+            Point<2>& x = face->vertex(v);
+            const Point<2> centre(mesh.cluster_center[0], mesh.cluster_center[1]);
+            x = centre + (x - centre) * (mesh.outer_radius / (x - centre).norm());
+          }
+        }
+      } else if (cell->material_id() > 0 && cell->neighbor(f)->material_id() == 0) {
+        const unsigned int i = cell->material_id() - 1;
+        const Point<2> centre(mesh.centers[i][0], mesh.centers[i][1]);
+        face->set_manifold_id(i + 1);
+        for (unsigned int v = 0; v < 2; ++v) {
+          Point<2>& x = face->vertex(v);
+          x = centre + (x - centre) * (a / (x - centre).norm());
+        }
+      }
+    }
+  }
+  attach_circle_manifolds(mesh, tria);
+  mesh.generation_time = timer.wall_time();
+  return mesh;
+}
+
+void attach_circle_manifolds(const FittedMesh& mesh, dealii::Triangulation<2>& tria) {
+  for (std::size_t i = 0; i < mesh.centers.size(); ++i)
+    tria.set_manifold(
+        i + 1, dealii::SphericalManifold<2>(Point<2>(mesh.centers[i][0], mesh.centers[i][1])));
+  if (mesh.outer_radius > 0)
+    tria.set_manifold(outer_manifold_id, dealii::SphericalManifold<2>(Point<2>(
+                                             mesh.cluster_center[0], mesh.cluster_center[1])));
+}
+
+} // namespace magchain::fem

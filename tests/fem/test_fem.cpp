@@ -1,0 +1,205 @@
+// Finite-element magnetostatics (fem/): exact solutions, conservation and symmetry laws,
+// periodicity, mesh reuse and rejection of bad input. Coarse meshes, Q2.
+#include "fem/magnetostatics.h"
+#include "src/input_error.h"
+#include "src/scene.h"
+#include "verification/reference/multipole.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace magchain;
+using namespace magchain::fem;
+
+namespace {
+
+constexpr double mu0 = 4e-7 * M_PI;
+constexpr double a = 1.0; // radius (the problem is scale-free)
+
+ProblemDescription free_space(std::vector<std::array<double, 2>> centers, double chi) {
+  ProblemDescription p;
+  p.geometry = Geometry::free_space;
+  p.radius = a;
+  p.centers = std::move(centers);
+  p.susceptibility = {chi};
+  p.applied_field = 1.0;
+  p.mu0 = mu0;
+  p.outer_radius = 30;
+  return p;
+}
+
+FEOptions coarse() {
+  FEOptions o;
+  o.degree = 2;
+  o.cylinder_mesh_size = 0.2;
+  o.linear_solver = "cg-amg";
+  return o;
+}
+
+double force_scale() {
+  return mu0 * 1.0 * 1.0 * a;
+} // mu0 H0^2 a
+
+} // namespace
+
+// Exact: uniform interior field 2 H0/(1 + beta) e_y, exterior H0 y + K a^2 H0 y / r^2,
+// no force. The dipole Robin condition is exact for it at any outer radius.
+TEST(FESingleCylinder, ExactFieldAndZeroForce) {
+  const double chi = 3.0, K = chi / (chi + 2);
+  ProblemDescription p = free_space({{{0.1, -0.2}}}, chi);
+  FEOptions o = coarse();
+  o.field_points = {{{0.1, -0.2}}, {{0.5, 0.2}}, {{0.1 + 2.0, -0.2 + 1.0}}};
+  const MagnetostaticResult r = solve_magnetostatics(p, o);
+  const double inside = single_cylinder_interior_factor(chi);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(r.field_samples[k][0], 0.0, 1e-4 * inside);
+    EXPECT_NEAR(r.field_samples[k][1], inside, 1e-4 * inside);
+  }
+  // exterior: phi = H0 y - K a^2 H0 y / r^2, at (x, y) = (2, 1) from the centre
+  const double x = 2, y = 1, r2 = x * x + y * y;
+  EXPECT_NEAR(r.field_samples[2][0], K * 2 * x * y / (r2 * r2), 1e-3);
+  EXPECT_NEAR(r.field_samples[2][1], 1 - K * (x * x - y * y) / (r2 * r2), 1e-3);
+  // no force: the volume form to 1e-3 mu0 H0^2 a already on this coarse mesh
+  EXPECT_LT(std::hypot(r.loads[0].force_x, r.loads[0].force_y), 1e-3 * force_scale());
+  EXPECT_LT(std::hypot(r.surface_loads[0].force_x, r.surface_loads[0].force_y),
+            1e-2 * force_scale());
+}
+
+// Two cylinders, line of centres along H0, gap a/18.75, chi = 10: attraction against the
+// multipole reference, equal and opposite.
+TEST(FETwoCylinders, NewtonThirdLawAndReferenceForce) {
+  const double D = 2 + 1 / 18.75;
+  const ProblemDescription p = free_space({{{0, -D / 2}}, {{0, D / 2}}}, 10.0);
+  const MagnetostaticResult r = solve_magnetostatics(p, coarse());
+  const auto ref = reference::free_space_loads({{0, -D / 2, 10.0}, {0, D / 2, 10.0}}, a, 1.0, mu0);
+  const auto& f = r.loads;
+  EXPECT_LT(f[1].force_y, 0); // upper cylinder pulled down: attraction
+  EXPECT_NEAR(f[1].force_y, ref[1].force_y, 1e-4 * std::abs(ref[1].force_y));
+  EXPECT_NEAR(f[0].force_y + f[1].force_y, 0, 1e-4 * std::abs(f[1].force_y));
+  EXPECT_NEAR(f[0].force_x, 0, 1e-4 * std::abs(f[1].force_y));
+  EXPECT_NEAR(f[0].torque_z, 0, 1e-4 * std::abs(f[1].force_y) * a);
+  EXPECT_LT(r.force_difference, 1e-2); // surface formula agrees to its (lower) accuracy
+}
+
+// Mirror x -> -x of an oblique pair: Fx changes sign, Fy does not (the two meshes are not
+// mirror images: equal to the discretisation error of the coarse mesh, measured ~7e-4).
+TEST(FETwoCylinders, MirrorSymmetry) {
+  const double c = 1.3 * std::cos(0.6), s = 1.3 * std::sin(0.6);
+  const auto r1 = solve_magnetostatics(free_space({{{-c, -s}}, {{c, s}}}, 10.0), coarse());
+  const auto r2 = solve_magnetostatics(free_space({{{c, -s}}, {{-c, s}}}, 10.0), coarse());
+  const double scale = std::hypot(r1.loads[1].force_x, r1.loads[1].force_y);
+  EXPECT_GT(scale, 0.1 * force_scale());
+  EXPECT_NEAR(r1.loads[1].force_x, -r2.loads[1].force_x, 3e-3 * scale);
+  EXPECT_NEAR(r1.loads[1].force_y, r2.loads[1].force_y, 3e-3 * scale);
+  // oblique pair: the force is not along the line of centres, but the pair balances
+  EXPECT_NEAR(r1.loads[0].force_x + r1.loads[1].force_x, 0, 3e-3 * scale);
+  EXPECT_NEAR(r1.loads[0].force_y + r1.loads[1].force_y, 0, 3e-3 * scale);
+  const double angle_force = std::atan2(r1.loads[1].force_y, r1.loads[1].force_x);
+  EXPECT_GT(std::abs(angle_force - 0.6), 0.1);
+}
+
+// Channel cell with one centred cylinder = square array: mu_eff against Rayleigh's
+// reference (magnetics_references.md, beta = 2, f = 0.3: 1.2222902).
+TEST(FEChannel, SquareArrayEffectivePermeability) {
+  const double f = 0.3, L = std::sqrt(M_PI / f);
+  ProblemDescription p;
+  p.geometry = Geometry::channel;
+  p.length = p.height = L;
+  p.radius = a;
+  p.centers = {{{0.5 * L, 0.5 * L}}};
+  p.susceptibility = {1.0};
+  p.applied_field = 1;
+  p.mu0 = mu0;
+  const auto r = solve_magnetostatics(p, coarse());
+  const double mu_eff = r.field_energy / (mu0 * L * L);
+  EXPECT_NEAR(mu_eff, 1.2222902, 2e-6);
+  // the symmetric cell: no net force (to the coarse mesh's error, measured 2e-4)
+  EXPECT_LT(std::hypot(r.loads[0].force_x, r.loads[0].force_y), 1e-3 * force_scale());
+}
+
+// Periodicity: shifting every cylinder by L changes nothing; by a fraction of L (the
+// periodic cut of the mesh moves, and cylinders straddle x = 0) only within the error.
+TEST(FEChannel, PeriodicShiftGivesSameForces) {
+  ProblemDescription p;
+  p.geometry = Geometry::channel;
+  p.length = 8;
+  p.height = 12;
+  p.radius = a;
+  p.centers = {{{3.0, 4.0}}, {{4.2, 6.1}}, {{7.5, 8.0}}};
+  p.susceptibility = {2.0};
+  p.applied_field = 1;
+  p.mu0 = mu0;
+  const auto r0 = solve_magnetostatics(p, coarse());
+  ProblemDescription q = p;
+  for (auto& c : q.centers)
+    c[0] += p.length;
+  const auto r1 = solve_magnetostatics(q, coarse());
+  for (auto& c : q.centers)
+    c[0] = std::fmod(c[0] - p.length + 0.3712345 * p.length, p.length); // cylinder 3 at x = 0.47
+  const auto r2 = solve_magnetostatics(q, coarse());
+  EXPECT_NE(r0.periodic_cut, r2.periodic_cut);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double scale = std::hypot(r0.loads[i].force_x, r0.loads[i].force_y);
+    EXPECT_GT(scale, 1e-3 * force_scale());
+    EXPECT_NEAR(r0.loads[i].force_x, r1.loads[i].force_x, 1e-9 * scale);
+    EXPECT_NEAR(r0.loads[i].force_y, r1.loads[i].force_y, 1e-9 * scale);
+    // a different mesh: equal to the discretisation error of this coarse mesh (~5e-4)
+    EXPECT_NEAR(r0.loads[i].force_x, r2.loads[i].force_x, 2e-3 * scale);
+    EXPECT_NEAR(r0.loads[i].force_y, r2.loads[i].force_y, 2e-3 * scale);
+  }
+}
+
+// Mesh reuse: a small move reuses (moves) the mesh and agrees with a fresh mesh.
+TEST(FEMeshReuse, MovedMeshAgreesWithFreshMesh) {
+  ProblemDescription p;
+  p.geometry = Geometry::channel;
+  p.length = 8;
+  p.height = 16;
+  p.radius = a;
+  p.centers = {{{4.0, 6.9}}, {{4.0, 9.1}}};
+  p.susceptibility = {1.0};
+  p.applied_field = 1;
+  p.mu0 = mu0;
+  MagnetostaticSolver solver(p, coarse());
+  const auto first = solver.solve(p.centers);
+  EXPECT_TRUE(first.remeshed);
+  std::vector<std::array<double, 2>> moved = {{{4.01, 6.9}}, {{3.995, 9.105}}};
+  const auto reused = solver.solve(moved);
+  EXPECT_FALSE(reused.remeshed) << reused.mesh_decision;
+  p.centers = moved;
+  const auto fresh = solve_magnetostatics(p, coarse());
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double scale = std::hypot(fresh.loads[i].force_x, fresh.loads[i].force_y);
+    // different meshes: equal to the discretisation error (measured ~1e-3 here)
+    EXPECT_NEAR(reused.loads[i].force_x, fresh.loads[i].force_x, 4e-3 * scale);
+    EXPECT_NEAR(reused.loads[i].force_y, fresh.loads[i].force_y, 4e-3 * scale);
+  }
+  // a large move regenerates
+  const auto regenerated = solver.solve({{{4.0, 6.0}}, {{4.0, 9.1}}});
+  EXPECT_TRUE(regenerated.remeshed) << regenerated.mesh_decision;
+}
+
+TEST(FEInput, BadInputIsRejected) {
+  EXPECT_THROW(solve_magnetostatics(free_space({{{0, 0}}, {{1.9, 0}}}, 1), coarse()),
+               FEInputError); // overlap
+  EXPECT_THROW(solve_magnetostatics(free_space({{{0, 0}}}, -1.0), coarse()), FEInputError);
+  FEOptions degree0 = coarse();
+  degree0.degree = 0;
+  EXPECT_THROW(solve_magnetostatics(free_space({{{0, 0}}}, 1), degree0), FEInputError);
+  ProblemDescription wall;
+  wall.geometry = Geometry::channel;
+  wall.radius = a;
+  wall.length = 8;
+  wall.height = 10;
+  wall.centers = {{{4, 9.5}}};
+  wall.susceptibility = {1};
+  EXPECT_THROW(solve_magnetostatics(wall, coarse()), FEInputError);
+  // through the scene: InputError naming the parameter
+  try {
+    read_scene_from_string("", {"Magnetics/FE/degree=0"});
+    FAIL() << "degree 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Magnetics/FE/degree"), std::string::npos);
+  }
+}
