@@ -12,16 +12,18 @@ NewtonianOscillatoryShear::NewtonianOscillatoryShear(double density, double visc
     : density_(density), viscosity_(viscosity), height_(height), wall_speed_(wall_speed),
       omega_(angular_frequency) {
   alpha_ = std::sqrt(complex(0.0, -density * angular_frequency / viscosity));
-  c1_ = wall_speed * (std::cos(alpha_ * height) + 1.0) / std::sin(alpha_ * height);
-  c2_ = -wall_speed;
 }
 
+// C1 sin(alpha y) + C2 cos(alpha y) = U0 sin(alpha (y - H/2)) / sin(alpha H / 2): the same
+// function (cot(alpha H/2) = (cos(alpha H) + 1) / sin(alpha H)), evaluated without the
+// cancellation of two exponentially large terms at high Re.
 complex NewtonianOscillatoryShear::f(double y) const {
-  return c1_ * std::sin(alpha_ * y) + c2_ * std::cos(alpha_ * y);
+  return wall_speed_ * std::sin(alpha_ * (y - 0.5 * height_)) / std::sin(0.5 * alpha_ * height_);
 }
 
 complex NewtonianOscillatoryShear::df_dy(double y) const {
-  return alpha_ * (c1_ * std::cos(alpha_ * y) - c2_ * std::sin(alpha_ * y));
+  return wall_speed_ * alpha_ * std::cos(alpha_ * (y - 0.5 * height_)) /
+         std::sin(0.5 * alpha_ * height_);
 }
 
 double NewtonianOscillatoryShear::velocity(double y, double t) const {

@@ -25,7 +25,7 @@ private:
   std::complex<double> f(double y) const;
   std::complex<double> df_dy(double y) const;
   double density_, viscosity_, height_, wall_speed_, omega_;
-  std::complex<double> alpha_, c1_, c2_;
+  std::complex<double> alpha_;
 };
 
 /// Start-up of plane Couette flow from rest, walls at -/+ U for t > 0:

@@ -1,0 +1,187 @@
+// The generalised wall condition (Adami et al. 2012) and momentum balance.
+#include "sph/channel_lattice.h"
+#include "sph/wall_boundary.h"
+#include "sph/wcsph_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace magchain::sph;
+
+namespace {
+
+struct Box {
+  ParticleArrays particles;
+  LatticeInfo info;
+  double length = 0.02, height = 0.01, spacing = 0.0005;
+};
+
+Box make_box(int wall_layers = 3) {
+  Box box;
+  ChannelLattice lattice;
+  lattice.length = box.length;
+  lattice.height = box.height;
+  lattice.spacing = box.spacing;
+  lattice.wall_layers = wall_layers;
+  lattice.rest_density = 1000;
+  box.particles = build_channel_particles(lattice, box.info);
+  return box;
+}
+
+} // namespace
+
+TEST(ChannelLattice, FillsChannelAndWalls) {
+  Box box = make_box();
+  std::size_t fluid = 0, bottom = 0, top = 0;
+  for (std::size_t i = 0; i < box.particles.size(); ++i) {
+    if (box.particles.is_fluid(i)) {
+      ++fluid;
+      EXPECT_GT(box.particles.y[i], 0);
+      EXPECT_LT(box.particles.y[i], box.height);
+    } else if (box.particles.body[i] == 0) {
+      ++bottom;
+      EXPECT_LT(box.particles.y[i], 0);
+    } else {
+      ++top;
+      EXPECT_GT(box.particles.y[i], box.height);
+    }
+  }
+  EXPECT_EQ(fluid, 40u * 20u);
+  EXPECT_EQ(bottom, 3u * 40u);
+  EXPECT_EQ(top, 3u * 40u);
+}
+
+TEST(WallBoundary, HydrostaticPressureExtrapolationIsExact) {
+  // p_f = rho0 g (H - y_f) under gravity -g e_y: eq. (27) gives p_w = rho0 g (H - y_w) exactly.
+  Box box = make_box();
+  ParticleArrays& p = box.particles;
+  const double g = 9.81, rho0 = 1000;
+  const WendlandC2 kernel(1.3 * box.spacing);
+  CellList cells;
+  cells.setup(box.length, box.info.y_min, box.info.y_max, kernel.support);
+  std::vector<std::uint32_t> order;
+  cells.build(p.x, p.y, order);
+  ParticleArrays scratch;
+  p.permute(order, scratch);
+  const LinearEquationOfState eos{rho0, 10.0, 0.0};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.pressure[i] = rho0 * g * (box.height - p.y[i]);
+    p.density[i] = rho0; // the exactness needs uniform density in the r_wf term
+    p.velocity_x[i] = p.velocity_y[i] = 0;
+  }
+  std::vector<RigidMotion> motions(2);
+  extrapolate_boundary_state(p, cells, kernel, eos, motions, 0.0, -g);
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fluid(i) || p.y[i] < -2.6 * 1.3 * box.spacing + 0.0)
+      continue;
+    if (p.body[i] != 0 || p.y[i] < -2.0 * box.spacing)
+      continue; // the two wall rows with fluid within the support
+    EXPECT_NEAR(p.pressure[i], rho0 * g * (box.height - p.y[i]), 1e-9 * rho0 * g * box.height);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2 * 40);
+}
+
+TEST(WallBoundary, NoSlipVelocityMirrorsTheFluid) {
+  // Uniform fluid velocity U_f next to a wall moving with V: v_w = 2 V - U_f (eq. 22).
+  Box box = make_box();
+  ParticleArrays& p = box.particles;
+  const WendlandC2 kernel(1.3 * box.spacing);
+  CellList cells;
+  cells.setup(box.length, box.info.y_min, box.info.y_max, kernel.support);
+  std::vector<std::uint32_t> order;
+  cells.build(p.x, p.y, order);
+  ParticleArrays scratch;
+  p.permute(order, scratch);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity_x[i] = 0.3;
+    p.velocity_y[i] = -0.1;
+    p.pressure[i] = 0;
+    p.density[i] = 1000;
+  }
+  std::vector<RigidMotion> motions(2);
+  motions[0].velocity_x = 0.05;
+  extrapolate_boundary_state(p, cells, kernel, LinearEquationOfState{1000, 10, 0}, motions, 0, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fluid(i) || p.body[i] != 0 || p.y[i] < -1.0 * box.spacing)
+      continue;
+    EXPECT_NEAR(p.viscous_vx[i], 2 * 0.05 - 0.3, 1e-12);
+    EXPECT_NEAR(p.viscous_vy[i], 0.1, 1e-12);
+    EXPECT_NEAR(p.velocity_x[i], 0.05, 1e-15); // the continuity equation sees the wall's own velocity
+  }
+}
+
+TEST(Momentum, FluidAndWallsExchangeExactlyOppositeForces) {
+  // Disordered fluid with random velocities between walls: the rate of change of the
+  // fluid momentum equals minus the sum of the loads on the walls (Newton's third law).
+  Box box = make_box();
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2), speed(-0.01, 0.01), rho(990, 1010);
+  for (std::size_t i = 0; i < box.particles.size(); ++i)
+    if (box.particles.is_fluid(i)) {
+      box.particles.x[i] += jitter(random) * box.spacing;
+      box.particles.y[i] += jitter(random) * box.spacing;
+      box.particles.vx[i] = speed(random);
+      box.particles.vy[i] = speed(random);
+      box.particles.rho[i] = rho(random);
+    }
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 1e-3;
+  fluid.speed_of_sound = 0.5;
+  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                          Kernel::wendland_c2};
+  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  std::vector<RigidMotion> motions(2);
+  motions[0].velocity_x = -0.01;
+  motions[1].velocity_x = 0.01;
+  motions[1].acceleration_x = 0.3;
+  ASSERT_TRUE(solver.evaluate(motions).ok);
+  const ParticleArrays& p = solver.particles();
+  double px = 0, py = 0, scale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i)) {
+      px += p.mass[i] * p.ax[i];
+      py += p.mass[i] * p.ay[i];
+      scale += p.mass[i] * std::hypot(p.ax[i], p.ay[i]);
+    }
+  const auto& loads = solver.body_loads();
+  EXPECT_GT(scale, 0);
+  EXPECT_NEAR(px + loads[0].force_x + loads[1].force_x, 0.0, 1e-12 * scale);
+  EXPECT_NEAR(py + loads[0].force_y + loads[1].force_y, 0.0, 1e-12 * scale);
+}
+
+TEST(Momentum, FluidAtRestStaysAtRestUnderGravity) {
+  // Hydrostatic balance: walls carry the weight, the fluid does not start to move.
+  Box box = make_box();
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 0.1; // damps the acoustic start-up oscillation
+  const double g = 0.1;
+  fluid.body_force_y = -g;
+  fluid.speed_of_sound = 10 * std::sqrt(g * box.height);
+  for (std::size_t i = 0; i < box.particles.size(); ++i)
+    if (box.particles.is_fluid(i))
+      box.particles.rho[i] = 1000 + 1000 * g * (box.height - box.particles.y[i]) /
+                                        (fluid.speed_of_sound * fluid.speed_of_sound);
+  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                          Kernel::wendland_c2};
+  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  std::vector<RigidMotion> motions(2);
+  std::vector<RigidDisplacement> displacements(2);
+  const double dt = solver.stable_time_step(0.25, 0.125);
+  double weight_carried = 0;
+  const int steps = 800, averaged = 400;
+  for (int step = 0; step < steps; ++step) {
+    ASSERT_TRUE(solver.evaluate(motions).ok);
+    if (step >= steps - averaged)
+      weight_carried -= (solver.body_loads()[0].force_y + solver.body_loads()[1].force_y) / averaged;
+    ASSERT_TRUE(solver.advance(dt, displacements, motions).ok);
+  }
+  const double weight = 1000 * g * box.length * box.height;
+  EXPECT_LT(solver.last_rates().max_speed, 1e-3 * std::sqrt(g * box.height));
+  EXPECT_NEAR(weight_carried, weight, 0.01 * weight); // the walls carry the fluid's weight
+}
