@@ -231,6 +231,10 @@ Scene parse_scene(ParameterHandler& prm) {
   // Mn the applied field (the paper changes Re through rho and Mn through H0).
   if (reynolds < 0)
     throw InputError("Fluid/Reynolds number must be >= 0 (0 = use Fluid/density)");
+  if (reynolds > 0 && scene.fluid.viscosity <= 0)
+    throw InputError("Fluid/viscosity must be > 0 Pa s");
+  if (reynolds > 0 && scene.flow.shear_rate_amplitude <= 0)
+    throw InputError("Flow/shear rate amplitude must be > 0 1/s");
   if (reynolds > 0)
     scene.fluid.density = reynolds * scene.fluid.viscosity /
                           (scene.flow.shear_rate_amplitude * scene.domain.height * scene.domain.height);

@@ -1,0 +1,95 @@
+// The command-line contract: exit codes, one-line errors, and the files of a run.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct Outcome {
+  int exit_code;
+  std::string output; // stderr + stdout
+};
+
+Outcome run(const std::string& arguments) {
+  const std::string command = std::string(MAGCHAIN_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer{};
+  while (pipe && fgets(buffer.data(), buffer.size(), pipe))
+    output += buffer.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+const std::string newtonian_case = std::string(MAGCHAIN_SOURCE_DIR) + "/cases/newtonian_saos.prm";
+// A coarse, short version of the case: H/dp = 10, L = 10 dp.
+const std::string coarse = " --set \"SPH/particle spacing=0.0025\" --set \"Domain/length=0.025\"";
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+} // namespace
+
+TEST(CommandLine, BadInputGivesOneLineNamingTheParameterAndExitCode2) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--set \"Fluid/viscosity=-1\"", "Fluid/viscosity"},
+      {"--set \"Fluid/viscosity=1 m\"", "Fluid/viscosity"},
+      {"--set \"Fluid/viscosty=1\"", "Fluid/viscosty"},
+      {"--set \"SPH/particle spacing=0 m\" --set \"SPH/particles per radius=0\"",
+       "SPH/particles per radius"},
+      {"--set \"Particles/centers=0.001,0.0125; 0.002,0.0125\"", "overlap"},
+      {"--set \"Particles/centers=0.001,0.0001\"", "wall"},
+      {"--set \"Particles/centers=0.001,0.0125\" --set \"Particles/susceptibility=-1\"",
+       "Particles/susceptibility"},
+  };
+  for (const auto& [arguments, expected] : cases) {
+    const Outcome outcome = run("run " + newtonian_case + " " + arguments);
+    EXPECT_EQ(outcome.exit_code, 2) << arguments << "\n" << outcome.output;
+    EXPECT_NE(outcome.output.find(expected), std::string::npos) << outcome.output;
+    EXPECT_EQ(std::count(outcome.output.begin(), outcome.output.end(), '\n'), 1) << outcome.output;
+  }
+  EXPECT_EQ(run("run /nonexistent.prm").exit_code, 2);
+  EXPECT_EQ(run("run " + newtonian_case + " --bogus").exit_code, 2);
+}
+
+TEST(CommandLine, RunWritesSummaryStressAndSnapshots) {
+  const auto directory = std::filesystem::temp_directory_path() / "magchain_cli_run";
+  std::filesystem::remove_all(directory);
+  const Outcome outcome = run("run " + newtonian_case + coarse + " --set \"Time/periods=1\" --output " +
+                              directory.string());
+  ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+  const std::string summary = read_file(directory / "summary.json");
+  for (const char* key : {"\"G_abs\"", "\"psi_deg\"", "\"G_storage\"", "\"G_loss\"", "\"eta_dynamic\"",
+                          "\"harmonics\"", "\"wall_time_s\"", "\"steps\"", "\"particles\"", "\"Re\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  const std::string stress = read_file(directory / "stress.csv");
+  EXPECT_EQ(stress.rfind("t,strain,strain_rate,sigma_bottom,sigma_top\n", 0), 0u);
+  EXPECT_GT(std::count(stress.begin(), stress.end(), '\n'), 300);
+  EXPECT_TRUE(std::filesystem::exists(directory / "particles.h5"));
+  EXPECT_NE(read_file(directory / "particles.xmf").find("Polyvertex"), std::string::npos);
+}
+
+TEST(CommandLine, UnstableRunStopsWithWhereAndWhenAndKeepsOutputs) {
+  // An explicit viscous step four times the stable limit blows up within tens of steps.
+  const auto directory = std::filesystem::temp_directory_path() / "magchain_cli_unstable";
+  std::filesystem::remove_all(directory);
+  const Outcome outcome =
+      run("run " + newtonian_case + coarse + " --set \"SPH/viscous time step factor=0.5\" --output " +
+          directory.string());
+  EXPECT_EQ(outcome.exit_code, 3) << outcome.output;
+  EXPECT_NE(outcome.output.find("unstable at t = "), std::string::npos) << outcome.output;
+  const std::string summary = read_file(directory / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"unstable\""), std::string::npos) << summary;
+  EXPECT_TRUE(std::filesystem::exists(directory / "stress.csv"));
+  EXPECT_TRUE(std::filesystem::exists(directory / "particles.xmf"));
+}
