@@ -4,6 +4,8 @@
 #include "scene.h"
 #include "simulation.h"
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <iostream>
 #include <string>
 #include <vector>
@@ -12,7 +14,8 @@ namespace {
 
 const char* usage_text =
     "usage: magchain run CASE.prm [--set \"Section/param=value\"]... [--output DIR]\n"
-    "       magchain forces CASE.prm [--solver fe|sph|both] [--set ...]\n";
+    "       magchain forces CASE.prm [--solver fe|sph|both] [--set ...]\n"
+    "       magchain parameters   (every scene parameter with its default and meaning)\n";
 
 struct CommandLine {
   std::string command;
@@ -58,6 +61,12 @@ CommandLine parse_command_line(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "parameters") {
+    dealii::ParameterHandler prm;
+    magchain::declare_scene_parameters(prm);
+    prm.print_parameters(std::cout, dealii::ParameterHandler::OutputStyle::PRM);
+    return 0;
+  }
   try {
     const CommandLine line = parse_command_line(argc, argv);
     if (line.command == "run") {

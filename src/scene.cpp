@@ -398,7 +398,7 @@ void declare_scene_parameters(ParameterHandler& prm) {
 
   prm.enter_subsection("Rheology");
   prm.declare_entry("analysis periods", "1", Anything(),
-                    "SAOS: harmonic analysis over the last K full periods");
+                    "SAOS: harmonic analysis over the last K periods (K whole: exact orthogonality)");
   prm.declare_entry("steady window strain", "0.5", Anything(),
                     "Steady: sigma* is averaged over windows of this strain");
   prm.declare_entry("steady tolerance", "1e-3", Anything(),

@@ -180,6 +180,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         velocity_profile(solver.particles(), flow.lattice, y, u);
         options.profiles->push_back(u);
         result.profile_y = y;
+        result.profile_times.push_back(t);
         ++next_profile;
       }
       if (snapshots && (step == 0 || (steps_per_snapshot > 0 && step % steps_per_snapshot == 0))) {
@@ -233,7 +234,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   summary.set("steps", result.steps).set("simulated_time", t_final);
   if (scene.flow.mode == FlowMode::saos) {
     const double period = 2.0 * M_PI / scene.flow.angular_frequency;
-    const double analysis_end = std::floor(t_final / period + 1e-9) * period;
+    // The last K periods (any starting phase: the fit is over whole periods).
+    const double analysis_end = t_final;
     const double analysis_begin = analysis_end - scene.rheology.analysis_periods * period;
     if (analysis_begin >= -1e-12 && !sigma.empty()) {
       result.fit = fit_harmonics(result.time, sigma, scene.flow.angular_frequency, analysis_begin,

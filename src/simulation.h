@@ -30,6 +30,7 @@ struct RunResult {
   SteadyShearResult steady;
   // velocity profile u(y) at the end (fluid, binned by lattice row)
   std::vector<double> profile_y, profile_u;
+  std::vector<double> profile_times; // when the RunOptions::profiles were taken [s]
 };
 
 struct RunOptions {

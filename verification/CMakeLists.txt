@@ -7,7 +7,7 @@ target_link_libraries(magchain_reference PUBLIC Eigen3::Eigen)
 target_compile_options(magchain_reference PRIVATE -O2)
 
 file(GLOB MAGCHAIN_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cpp)
-add_executable(magchain-verify main.cpp ${MAGCHAIN_STUDY_SOURCES})
+add_executable(magchain-verify main.cpp results_table.cpp case_runner.cpp ${MAGCHAIN_STUDY_SOURCES})
 target_link_libraries(magchain-verify magchain_core magchain_reference)
 deal_ii_setup_target(magchain-verify)
 

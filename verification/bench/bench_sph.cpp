@@ -1,0 +1,54 @@
+// Google Benchmark of the SPH fluid step (neighbour sort + wall extrapolation + rates +
+// wall loads + integration) at the paper's Table 1 resolution: H = 0.025 m, L = 0.0125 m,
+// dp = a/18.75 = 6.67e-5 m, about 70k particles. Reports particle-steps per second.
+//   ./magchain bench                         all sizes, all threads
+//   ./magchain bench --benchmark_filter=70k  only the paper resolution
+#include "src/channel_flow.h"
+#include "src/scene.h"
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <string>
+
+namespace {
+
+magchain::Scene table1_channel(double particles_per_radius) {
+  return magchain::read_scene_from_string(
+      "subsection Domain\n set length = 0.0125\n set height = 0.025\nend\n"
+      "subsection Fluid\n set viscosity = 1e-3\n set density = 1000\nend\n"
+      "subsection Flow\n set mode = steady\nend\n",
+      {"SPH/particles per radius=" + std::to_string(particles_per_radius)}, "bench");
+}
+
+void fluid_step(benchmark::State& state, double particles_per_radius) {
+  const int threads = static_cast<int>(state.range(0));
+  omp_set_num_threads(threads);
+  const magchain::Scene scene = table1_channel(particles_per_radius);
+  magchain::ChannelFlow flow = magchain::build_channel_flow(scene);
+  std::vector<magchain::sph::RigidMotion> motions;
+  std::vector<magchain::sph::RigidDisplacement> displacements;
+  const double dt = flow.time_step;
+  double t = 0;
+  for (auto _ : state) {
+    flow.wall_motions(t, motions);
+    flow.solver->evaluate(motions);
+    flow.wall_displacements(t, dt, displacements);
+    flow.solver->advance(dt, displacements, motions);
+    t += dt;
+  }
+  const double particles = static_cast<double>(flow.solver->particles().size());
+  state.counters["particles"] = particles;
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(particles * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["threads"] = threads;
+}
+
+} // namespace
+
+BENCHMARK_CAPTURE(fluid_step, 70k_paper_resolution, 18.75)
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK_CAPTURE(fluid_step, 17k_half_resolution, 9.375)
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+BENCHMARK_MAIN();

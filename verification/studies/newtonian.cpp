@@ -1,0 +1,114 @@
+// ./magchain verify newtonian [--quick]: Newtonian SAOS (paper, section 3 and Appendix A),
+// H = 0.025 m, gdot0 = 0.8 1/s, omega = 2 pi, Re changed through rho, at several
+// resolutions H/dp: |G*|/(eta0 omega) and Psi against the exact solution.
+#include "src/scene.h"
+#include "src/simulation.h"
+#include "verification/case_runner.h"
+#include "verification/reference/newtonian_shear.h"
+#include "verification/results_table.h"
+#include "verification/study.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace magchain::verification {
+namespace {
+
+struct NewtonianCase {
+  double reynolds;
+  int cells_across; // H/dp
+};
+
+int run_newtonian(const StudyOptions& options) {
+  std::vector<NewtonianCase> cases;
+  if (options.quick) {
+    cases = {{5e-4, 10}, {0.05, 20}, {0.5, 20}, {0.5, 40}, {5, 20}, {5, 40}};
+  } else {
+    // Re = 5e-4 costs (H/dp)^2 / Re steps per period with the explicit viscous step:
+    // 4 M steps per period at H/dp = 20, so it stops there.
+    cases = {{5e-4, 10}, {5e-4, 20}};
+    for (double re : {0.05, 0.5, 5.0})
+      for (int n : {25, 50, 100})
+        cases.push_back({re, n});
+  }
+  const std::string source = "cases/newtonian_saos.prm";
+  const double H = 0.025, gdot0 = 0.8, omega = 2 * M_PI, eta = 1e-3;
+
+  ResultsTable table("newtonian", {"re", "H_over_dp", "particles", "steps", "G_abs_norm",
+                                   "G_abs_norm_exact", "G_rel_error", "psi_deg", "psi_exact_deg",
+                                   "psi_error_deg", "third_harmonic_ratio", "wall_time_s", "quick"});
+  std::vector<std::vector<std::string>> rows(cases.size());
+  std::vector<bool> done(cases.size(), false);
+  int failures = 0;
+  const std::string command = std::string("./magchain verify newtonian") + (options.quick ? " --quick" : "");
+  const std::string notes =
+      "SPH: Wendland C2, h = 1.3 dp, corrected Morris viscosity, Adami walls, linear EOS with "
+      "c from Morris et al. (1997), explicit viscous step dt <= 0.125 h^2/nu, start from the "
+      "linear shear profile; L = 10 dp (the flow is one-dimensional). Harmonic fit of the mean "
+      "wall stress over the last period (2 periods simulated for Re = 5, 1.25 otherwise). "
+      "Exact: verification/reference/newtonian_shear.h (Appendix A).";
+
+  run_cases_in_parallel(cases.size(), [&](std::size_t k, std::mutex& mutex) {
+    const auto& c = cases[k];
+    const double dp = H / c.cells_across;
+    const double periods = c.reynolds >= 5 ? 2.0 : 1.25;
+    std::ostringstream spacing, length;
+    spacing.precision(12);
+    length.precision(12);
+    spacing << dp;
+    length << 10 * dp;
+    Scene scene = read_scene(source, {"Fluid/Reynolds number=" + ResultsTable::number(c.reynolds, 12),
+                                      "SPH/particle spacing=" + spacing.str(),
+                                      "Domain/length=" + length.str(),
+                                      "Time/periods=" + ResultsTable::number(periods),
+                                      "Rheology/analysis periods=1", "SPH/threads=1"});
+    RunOptions run_options;
+    run_options.write_files = false;
+    run_options.print = false;
+    const RunResult result = simulate(scene, run_options);
+    const double rho = c.reynolds * eta / (gdot0 * H * H);
+    const reference::NewtonianOscillatoryShear exact(rho, eta, H, 0.5 * gdot0 * H, omega);
+    const double g_norm = result.rheology.modulus / (eta * omega);
+    const double g_exact = exact.modulus() / (eta * omega);
+    const double psi_exact = exact.phase_angle() * 180 / M_PI;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!result.completed) {
+      ++failures;
+      std::cerr << "newtonian: Re = " << c.reynolds << ", H/dp = " << c.cells_across
+                << " failed: " << result.failure << "\n";
+    }
+    rows[k] = {ResultsTable::number(c.reynolds), std::to_string(c.cells_across),
+               std::to_string(result.particles), std::to_string(result.steps),
+               ResultsTable::number(g_norm, 7), ResultsTable::number(g_exact, 7),
+               ResultsTable::number(g_norm / g_exact - 1, 3),
+               ResultsTable::number(result.rheology.phase_angle_deg, 7),
+               ResultsTable::number(psi_exact, 7),
+               ResultsTable::number(result.rheology.phase_angle_deg - psi_exact, 3),
+               ResultsTable::number(result.rheology.third_harmonic_ratio, 2),
+               ResultsTable::number(result.wall_time_s, 3), options.quick ? "1" : "0"};
+    done[k] = true;
+    std::cerr << "newtonian: Re = " << c.reynolds << ", H/dp = " << c.cells_across
+              << ": |G*|/(eta w) = " << g_norm << " (exact " << g_exact << "), Psi = "
+              << result.rheology.phase_angle_deg << " (exact " << psi_exact << "), "
+              << result.wall_time_s << " s\n";
+    // Keep what is finished on disk.
+    ResultsTable partial = table;
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      if (done[r])
+        partial.add_row(rows[r]);
+    partial.write(options.results_directory, "Newtonian fluid under oscillatory shear", command, notes);
+  });
+  for (const auto& row : rows)
+    table.add_row(row);
+  table.write(options.results_directory, "Newtonian fluid under oscillatory shear", command, notes);
+  std::cerr << "wrote " << options.results_directory << "/newtonian.{csv,md}\n";
+  return failures == 0 ? 0 : 1;
+}
+
+const StudyRegistration registration(
+    "newtonian", "Newtonian SAOS at Re = 5e-4 .. 5 and three resolutions against Appendix A",
+    run_newtonian);
+
+} // namespace
+} // namespace magchain::verification
