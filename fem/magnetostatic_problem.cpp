@@ -486,6 +486,11 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
     timer.restart();
     s.assemble_system();
     result.wall_times["assemble"] += timer.wall_time();
+    if (s.options.linear_solver != "direct") {
+      timer.restart();
+      ensure_mpi_initialized(); // once per process (Trilinos needs MPI)
+      result.wall_times["mpi start"] += timer.wall_time();
+    }
     timer.restart();
     stats.cg_iterations = s.solve_linear_system();
     result.wall_times["solve"] += timer.wall_time();

@@ -35,7 +35,7 @@ CutoffFunction::CutoffFunction(const std::vector<std::array<double, 2>>& centers
     if (periodic) {
       // clear of both walls, and of its own periodic image
       const double wall = std::min(centers[i][1], height - centers[i][1]) - radius;
-      width[i] = std::min({width[i], 0.9 * wall, 0.45 * length - radius});
+      width[i] = std::min({width[i], 0.9 * wall, 0.9 * (0.5 * length - radius)});
     }
     if (width[i] <= 0)
       throw FEInputError("Particles/centers: cylinder " + std::to_string(i + 1) +

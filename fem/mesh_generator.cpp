@@ -59,6 +59,9 @@ std::vector<GapPoint> narrow_gaps(const ProblemDescription& p,
       add(c[i][0] + 0.5 * dx, c[i][1] + 0.5 * dy, gap);
     }
     if (p.geometry == Geometry::channel) {
+      // the cylinder's own periodic image, and both walls
+      add(c[i][0] + 0.5 * p.length, c[i][1], p.length - 2 * a);
+      add(c[i][0] - 0.5 * p.length, c[i][1], p.length - 2 * a);
       add(c[i][0], 0.5 * (c[i][1] - a), c[i][1] - a);
       add(c[i][0], 0.5 * (c[i][1] + a + p.height), p.height - c[i][1] - a);
     }
@@ -191,12 +194,20 @@ FittedMesh generate_fitted_mesh(const ProblemDescription& p, const FEOptions& o,
     field::setNumber(threshold, "DistMin", 0);
     field::setNumber(threshold, "DistMax", (hmax - hc) / grading);
     std::vector<double> sizes{static_cast<double>(threshold)};
+    // narrow gaps: h = h_gap + grading/2 * (distance to the gap's midpoint) (MathEval;
+    // "x - -1" does not parse there: the shift is written with its sign)
     for (const auto& g : narrow_gaps(p, mesh.centers, o)) {
       const int cone = field::add("MathEval");
       std::ostringstream expr;
       expr.precision(17);
-      expr << 2 * g.size << " + " << grading << " * Sqrt((x - " << g.x << ")^2 + (y - " << g.y
-           << ")^2)";
+      auto shifted = [&expr](const char* v, double c) {
+        expr << "(" << v << (c < 0 ? " + " : " - ") << std::abs(c) << ")^2";
+      };
+      expr << 2 * g.size << " + " << grading << " * Sqrt(";
+      shifted("x", g.x);
+      expr << " + ";
+      shifted("y", g.y);
+      expr << ")";
       field::setString(cone, "F", expr.str());
       sizes.push_back(cone);
     }
@@ -244,13 +255,22 @@ FittedMesh generate_fitted_mesh(const ProblemDescription& p, const FEOptions& o,
 
   std::vector<dealii::CellData<2>> cells(quads.size());
   for (std::size_t k = 0; k < quads.size(); ++k) {
-    // gmsh: counter-clockwise; deal.II: lexicographic (0, 1, 3, 2)
-    cells[k].vertices = {quads[k][0], quads[k][1], quads[k][3], quads[k][2]};
+    // gmsh surfaces may be oriented either way: make every quad counter-clockwise
+    auto& q = quads[k];
+    double area = 0;
+    for (unsigned int v = 0; v < 4; ++v) {
+      const Point<2>& p0 = vertices[q[v]];
+      const Point<2>& p1 = vertices[q[(v + 1) % 4]];
+      area += p0[0] * p1[1] - p1[0] * p0[1];
+    }
+    if (area < 0)
+      std::swap(q[1], q[3]);
+    // counter-clockwise -> deal.II's lexicographic order (0, 1, 3, 2)
+    cells[k].vertices = {q[0], q[1], q[3], q[2]};
     cells[k].material_id = quad_material[k];
   }
   dealii::SubCellData subcell_data;
   dealii::GridTools::delete_unused_vertices(vertices, cells, subcell_data);
-  dealii::GridTools::invert_all_negative_measure_cells(vertices, cells);
   dealii::GridTools::consistently_order_cells(cells);
   tria.clear();
   tria.create_triangulation(vertices, cells, subcell_data);

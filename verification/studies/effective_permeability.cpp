@@ -1,0 +1,84 @@
+// `magchain verify effective-permeability`: a channel cell [0, L] x [0, L] with one centred
+// cylinder, periodic in x with phi = 0 and H0 L on the walls, is a square array of
+// cylinders. Its effective permeability
+//   mu_eff / mu0 = int_cell mu |grad phi|^2 / (mu0 H0^2 L^2)
+// from the FE solution (fem/) against Rayleigh's multipole solution
+// (verification/reference/multipole.h), for area fractions f = pi a^2 / L^2 = 0.1 .. 0.7.
+#include "fem/magnetostatics.h"
+#include "verification/reference/multipole.h"
+#include "verification/study.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <vector>
+
+namespace {
+
+using namespace magchain;
+
+int run_effective_permeability(const verification::StudyOptions& study) {
+  const double mu0 = 4e-7 * M_PI, a = 1.0;
+  const std::vector<double> betas =
+      study.quick ? std::vector<double>{2, 11, 1001} : std::vector<double>{2, 11, 101, 1001};
+  const std::vector<double> fractions = {0.1, 0.3, 0.5, 0.7};
+  const std::vector<unsigned int> degrees =
+      study.quick ? std::vector<unsigned int>{2} : std::vector<unsigned int>{1, 2, 3};
+
+  std::filesystem::create_directories(study.results_directory);
+  const std::string base = study.results_directory + "/effective-permeability";
+  std::ofstream csv(base + ".csv");
+  std::ofstream md(base + ".md");
+  csv << "beta,area_fraction,degree,mesh_size_over_a,dofs,computed,reference,relative_error,"
+         "wall_time_s\n"
+      << std::setprecision(10);
+  md << "# Effective permeability of a square array (FE channel cell vs Rayleigh multipoles)\n\n"
+     << "Produced by `./magchain verify effective-permeability" << (study.quick ? " --quick" : "")
+     << "`. One centred cylinder in an L x L cell, periodic in x, phi = 0 / H0 L on the walls; "
+     << "mu_eff/mu0 = int mu |grad phi|^2 / (mu0 H0^2 L^2). Reference: "
+     << "`reference::square_array_effective_permeability` (multipole). FE: gmsh fitted quad "
+     << "mesh, cylinder mesh size h, 3 cells across the narrow gaps, MappingQ(degree + 1).\n\n"
+     << "| beta | f | Q | h/a | DoFs | FE mu_eff/mu0 | reference | rel. error | wall s |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  for (double beta : betas)
+    for (double f : fractions) {
+      const double reference = reference::square_array_effective_permeability(beta, f);
+      for (unsigned int degree : degrees) {
+        const double L = std::sqrt(M_PI / f) * a;
+        fem::ProblemDescription p;
+        p.geometry = fem::Geometry::channel;
+        p.length = p.height = L;
+        p.radius = a;
+        p.centers = {{{0.5 * L, 0.5 * L}}};
+        p.susceptibility = {beta - 1};
+        p.applied_field = 1;
+        p.mu0 = mu0;
+        fem::FEOptions o;
+        o.degree = degree;
+        o.cylinder_mesh_size = 0.2;
+        const auto r = fem::solve_magnetostatics(p, o);
+        const double mu_eff = r.field_energy / (mu0 * L * L);
+        const double error = std::abs(mu_eff - reference) / reference;
+        csv << beta << ',' << f << ',' << degree << ',' << o.cylinder_mesh_size << ',' << r.dofs
+            << ',' << mu_eff << ',' << reference << ',' << error << ',' << r.wall_time << '\n';
+        md << "| " << beta << " | " << f << " | " << degree << " | " << o.cylinder_mesh_size
+           << " | " << r.dofs << " | " << std::setprecision(9) << mu_eff << " | " << reference
+           << " | " << std::setprecision(2) << std::scientific << error << std::defaultfloat
+           << " | " << std::setprecision(3) << r.wall_time << " |\n";
+        std::cerr << "beta " << beta << " f " << f << " Q" << degree << " dofs " << r.dofs
+                  << " mu_eff " << std::setprecision(9) << mu_eff << " ref " << reference
+                  << std::setprecision(3) << " err " << error << " t " << r.wall_time << "\n";
+      }
+    }
+  std::cerr << "wrote " << base << ".{csv,md}\n";
+  return 0;
+}
+
+magchain::verification::StudyRegistration
+    reg("effective-permeability",
+        "FE effective permeability of a square array (channel cell) vs the multipole reference",
+        run_effective_permeability);
+
+} // namespace
