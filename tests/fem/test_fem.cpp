@@ -1,6 +1,7 @@
 // Finite-element magnetostatics (fem/): exact solutions, conservation and symmetry laws,
 // periodicity, mesh reuse and rejection of bad input. Coarse meshes, Q2.
 #include "fem/magnetostatics.h"
+#include "fem/maxwell_stress.h"
 #include "src/input_error.h"
 #include "src/scene.h"
 #include "verification/reference/multipole.h"
@@ -202,4 +203,29 @@ TEST(FEInput, BadInputIsRejected) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("Magnetics/FE/degree"), std::string::npos);
   }
+}
+
+// The cut-off of the volume force: 1 on its own circle, 0 on the others and beyond its
+// shell, and its analytic gradient matches central differences.
+TEST(FECutoff, ValuesAndGradient) {
+  const CutoffFunction g({{{0, 0}}, {{2.3, 0.4}}}, 1.0, 1.0, false, 0, 0);
+  dealii::Tensor<1, 2> grad;
+  EXPECT_NEAR(g.value(0, dealii::Point<2>(1.0, 0.0), grad), 1.0, 1e-12);
+  EXPECT_NEAR(g.value(0, dealii::Point<2>(2.3 - 1.0, 0.4), grad), 0.0, 1e-12);
+  EXPECT_EQ(g.value(0, dealii::Point<2>(0.0, 2.01), grad), 0.0);
+  double worst = 0;
+  for (const auto& x : {dealii::Point<2>(1.1, 0.2), dealii::Point<2>(-0.7, 1.0),
+                        dealii::Point<2>(1.25, 0.3), dealii::Point<2>(0.3, -1.5)}) {
+    const double e = 1e-6;
+    dealii::Tensor<1, 2> dummy;
+    g.value(0, x, grad);
+    for (unsigned int d = 0; d < 2; ++d) {
+      dealii::Point<2> xp = x, xm = x;
+      xp[d] += e;
+      xm[d] -= e;
+      const double fd = (g.value(0, xp, dummy) - g.value(0, xm, dummy)) / (2 * e);
+      worst = std::max(worst, std::abs(fd - grad[d]));
+    }
+  }
+  EXPECT_LT(worst, 1e-7);
 }

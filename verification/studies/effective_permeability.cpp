@@ -27,6 +27,17 @@ int run_effective_permeability(const verification::StudyOptions& study) {
   const std::vector<unsigned int> degrees =
       study.quick ? std::vector<unsigned int>{2} : std::vector<unsigned int>{1, 2, 3};
 
+  { // start MPI/Trilinos once so that the first timing does not carry it
+    fem::ProblemDescription warm;
+    warm.geometry = fem::Geometry::free_space;
+    warm.radius = a;
+    warm.centers = {{{0, 0}}};
+    warm.susceptibility = {1};
+    fem::FEOptions o;
+    o.degree = 1;
+    o.cylinder_mesh_size = 0.5;
+    fem::solve_magnetostatics(warm, o);
+  }
   std::filesystem::create_directories(study.results_directory);
   const std::string base = study.results_directory + "/effective-permeability";
   std::ofstream csv(base + ".csv");
