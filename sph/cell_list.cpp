@@ -18,29 +18,28 @@ void CellList::setup(double length, double y_min, double y_max, double support) 
   inverse_cell_width_y_ = 1.0 / support;
   cell_start_.assign(cell_count() + 1, 0);
   cursor_.assign(cell_count(), 0);
-  neighbours_.resize(9 * cell_count());
+  spans_.assign(max_spans * cell_count(), NeighbourSpan{0, 0, 0.0});
+  span_count_.assign(cell_count(), 0);
+  auto cell_index = [this](long cx, long cy) { return static_cast<std::uint32_t>(cy * cells_x_ + cx); };
   for (long cy = 0; cy < cells_y_; ++cy) {
     for (long cx = 0; cx < cells_x_; ++cx) {
       const std::size_t cell = cy * cells_x_ + cx;
-      int k = 0;
-      for (long oy = -1; oy <= 1; ++oy) {
-        for (long ox = -1; ox <= 1; ++ox, ++k) {
-          const long ny = cy + oy;
-          long nx = cx + ox;
-          double shift = 0.0;
-          if (nx < 0) {
-            nx += cells_x_;
-            shift = -length;
-          } else if (nx >= cells_x_) {
-            nx -= cells_x_;
-            shift = length;
-          }
-          if (ny < 0 || ny >= cells_y_)
-            neighbours_[9 * cell + k] = {invalid_cell, 0.0};
-          else
-            neighbours_[9 * cell + k] = {static_cast<std::uint32_t>(ny * cells_x_ + nx), shift};
+      NeighbourSpan* spans = &spans_[max_spans * cell];
+      int count = 0;
+      for (long row = cy - 1; row <= cy + 1; ++row) {
+        if (row < 0 || row >= cells_y_)
+          continue;
+        if (cx == 0) { // left neighbour is the last cell of the row, one period to the left
+          spans[count++] = {cell_index(0, row), cell_index(1, row), 0.0};
+          spans[count++] = {cell_index(cells_x_ - 1, row), cell_index(cells_x_ - 1, row), -length};
+        } else if (cx == cells_x_ - 1) {
+          spans[count++] = {cell_index(cx - 1, row), cell_index(cx, row), 0.0};
+          spans[count++] = {cell_index(0, row), cell_index(0, row), length};
+        } else {
+          spans[count++] = {cell_index(cx - 1, row), cell_index(cx + 1, row), 0.0};
         }
       }
+      span_count_[cell] = static_cast<std::uint8_t>(count);
     }
   }
 }

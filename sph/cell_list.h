@@ -13,10 +13,13 @@ namespace magchain::sph {
 
 class CellList {
 public:
-  struct NeighbourCell {
-    std::uint32_t cell;
-    double shift_x; // add to the neighbour's x to get its periodic image next to us
+  /// Consecutive cells first_cell..last_cell of one row of the 3 x 3 neighbourhood
+  /// (their particles are one contiguous range), seen through the periodic shift.
+  struct NeighbourSpan {
+    std::uint32_t first_cell, last_cell;
+    double shift_x; // subtract from our x to meet the span's particles (periodic image)
   };
+  static constexpr int max_spans = 6; // 3 rows, each split in two at the periodic seam
 
   /// Cells at least `support` wide; y cells cover [y_min, y_max] (outside is clamped).
   void setup(double length, double y_min, double y_max, double support);
@@ -37,7 +40,11 @@ public:
   std::uint32_t cell_of_particle(std::size_t i) const { return particle_cell_[i]; }
   std::uint32_t begin(std::uint32_t cell) const { return cell_start_[cell]; }
   std::uint32_t end(std::uint32_t cell) const { return cell_start_[cell + 1]; }
-  const NeighbourCell* neighbour_cells(std::uint32_t cell) const { return &neighbours_[9 * cell]; }
+  const NeighbourSpan* neighbour_spans(std::uint32_t cell) const { return &spans_[max_spans * cell]; }
+  int neighbour_span_count(std::uint32_t cell) const { return span_count_[cell]; }
+  /// Particle range [begin, end) of a span.
+  std::uint32_t span_begin(const NeighbourSpan& s) const { return cell_start_[s.first_cell]; }
+  std::uint32_t span_end(const NeighbourSpan& s) const { return cell_start_[s.last_cell + 1]; }
   std::size_t cell_count() const { return static_cast<std::size_t>(cells_x_ * cells_y_); }
   double length() const { return length_; }
 
@@ -46,14 +53,11 @@ public:
   template <typename Function>
   void for_each_neighbour(double xi, double yi, std::uint32_t cell, double support_squared,
                           const double* x, const double* y, std::size_t skip, Function&& f) const {
-    const NeighbourCell* neighbours = neighbour_cells(cell);
-    for (int k = 0; k < 9; ++k) {
-      const NeighbourCell& nc = neighbours[k];
-      if (nc.cell == invalid_cell)
-        continue;
-      const double xs = xi - nc.shift_x;
-      const std::uint32_t jend = cell_start_[nc.cell + 1];
-      for (std::uint32_t j = cell_start_[nc.cell]; j < jend; ++j) {
+    const NeighbourSpan* spans = neighbour_spans(cell);
+    for (int k = 0; k < span_count_[cell]; ++k) {
+      const double xs = xi - spans[k].shift_x;
+      const std::uint32_t jend = span_end(spans[k]);
+      for (std::uint32_t j = span_begin(spans[k]); j < jend; ++j) {
         const double dx = xs - x[j];
         const double dy = yi - y[j];
         const double r2 = dx * dx + dy * dy;
@@ -63,7 +67,6 @@ public:
     }
   }
 
-  static constexpr std::uint32_t invalid_cell = 0xffffffffu;
 
 private:
   double length_ = 0, y_min_ = 0;
@@ -73,7 +76,8 @@ private:
   std::vector<std::uint32_t> particle_cell_;  // per particle (sorted order)
   std::vector<std::uint32_t> unsorted_cell_;  // scratch
   std::vector<std::uint32_t> cursor_;         // scratch
-  std::vector<NeighbourCell> neighbours_;     // 9 per cell
+  std::vector<NeighbourSpan> spans_;          // max_spans per cell
+  std::vector<std::uint8_t> span_count_;      // spans used per cell
 };
 
 } // namespace magchain::sph

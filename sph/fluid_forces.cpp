@@ -15,17 +15,18 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
   const std::size_t n = p.size();
   const double* x = p.x.data();
   const double* y = p.y.data();
-  const double* mass = p.mass.data();
-  const double* density = p.density.data();
+  const double* volume = p.current_volume.data();
   const double* pressure = p.pressure.data();
   const double* ux = p.velocity_x.data();
   const double* uy = p.velocity_y.data();
   const double* wx = p.viscous_vx.data();
   const double* wy = p.viscous_vy.data();
-  const double* moment = p.viscous_moment.data();
+  // 1/K_j for fluid neighbours, 0 for boundary ones (they take 1/K_i, see the header).
+  const double* kappa = p.inverse_viscous_moment.data();
   const bool corrected = viscous.corrected;
   const double two_eta = 2.0 * viscous.viscosity;
   const double regularisation = 0.01 * viscous.smoothing_length * viscous.smoothing_length;
+  const double support_squared = kernel.support_squared;
   double max_a2 = 0, max_v2 = 0;
   bool finite = true;
   std::size_t first_bad = 0;
@@ -34,39 +35,49 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.is_fluid(i)) {
       p.ax[i] = p.ay[i] = p.drho_dt[i] = 0.0;
-      p.viscous_moment_next[i] = 1.0;
+      p.inverse_viscous_moment_next[i] = 0.0;
       continue;
     }
-    const double rho_i = density[i];
+    const double xi = x[i], yi = y[i];
     const double p_i = pressure[i];
     const double ux_i = ux[i], uy_i = uy[i];
     const double wx_i = wx[i], wy_i = wy[i];
-    const double moment_i = moment[i];
+    const double kappa_i = corrected ? kappa[i] : 1.0;
     double ax = 0, ay = 0, div = 0, moment_sum = 0;
-    cells.for_each_neighbour(
-        x[i], y[i], cells.cell_of_particle(i), kernel.support_squared, x, y, i,
-        [&](std::size_t j, double dx, double dy, double r2) {
-          const double f = kernel.gradient_factor(std::sqrt(r2)); // grad W = (dx, dy) f
-          const double m_over_rho_j = mass[j] / density[j];
-          // continuity: (v_i - v_j) . grad W
-          div += m_over_rho_j * ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f;
-          // pressure and Morris viscosity share the factor m_j / (rho_i rho_j)
-          const double pressure_term = -(p_i + pressure[j]) * f;
-          const double g = r2 * f / (r2 + regularisation); // r.grad W / (r^2 + 0.01 h^2)
-          moment_sum += m_over_rho_j * r2 * g;
-          const double moment_j = p.is_fluid(j) ? moment[j] : moment_i;
-          const double correction = corrected ? 2.0 / (moment_i + moment_j) : 1.0;
-          const double viscous_term = two_eta * g * correction;
-          const double common = m_over_rho_j / rho_i;
-          ax += common * (pressure_term * dx + viscous_term * (wx_i - wx[j]));
-          ay += common * (pressure_term * dy + viscous_term * (wy_i - wy[j]));
-        });
-    ax += body_force_x;
-    ay += body_force_y;
+    const std::uint32_t cell = cells.cell_of_particle(i);
+    const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
+    for (int k = 0; k < cells.neighbour_span_count(cell); ++k) {
+      const double xs = xi - spans[k].shift_x;
+      const std::uint32_t jend = cells.span_end(spans[k]);
+      // Branch-free pair loop over a contiguous span: particles beyond the support get
+      // f = 0, and j = i adds nothing (dx = dy = r = 0), so the loop vectorises.
+#pragma omp simd reduction(+ : ax, ay, div, moment_sum)
+      for (std::uint32_t j = cells.span_begin(spans[k]); j < jend; ++j) {
+        const double dx = xs - x[j];
+        const double dy = yi - y[j];
+        const double r2 = dx * dx + dy * dy;
+        const double f = r2 < support_squared ? kernel.gradient_factor_branchless(std::sqrt(r2)) : 0.0;
+        const double v_j = volume[j];
+        // continuity: V_j (v_i - v_j) . grad W, grad W = (dx, dy) f
+        div += v_j * ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f;
+        // pressure and Morris viscosity, both times V_j / rho_i (applied after the loop)
+        const double pressure_term = -(p_i + pressure[j]) * f;
+        const double g = r2 * f / (r2 + regularisation); // r.grad W / (r^2 + 0.01 h^2)
+        moment_sum += v_j * r2 * g;
+        const double kappa_j = corrected ? (kappa[j] > 0.0 ? kappa[j] : kappa_i) : 1.0;
+        const double viscous_term = two_eta * g * 0.5 * (kappa_i + kappa_j);
+        ax += v_j * (pressure_term * dx + viscous_term * (wx_i - wx[j]));
+        ay += v_j * (pressure_term * dy + viscous_term * (wy_i - wy[j]));
+      }
+    }
+    const double rho_i = p.density[i];
+    ax = ax / rho_i + body_force_x;
+    ay = ay / rho_i + body_force_y;
     p.ax[i] = ax;
     p.ay[i] = ay;
     p.drho_dt[i] = rho_i * div;
-    p.viscous_moment_next[i] = -0.5 * moment_sum;
+    // 1/K_i with K_i = -moment_sum/2 (a particle without neighbours keeps K = 1)
+    p.inverse_viscous_moment_next[i] = moment_sum < 0.0 ? -2.0 / moment_sum : 1.0;
     const double a2 = ax * ax + ay * ay;
     max_a2 = a2 > max_a2 ? a2 : max_a2;
     const double v2 = ux_i * ux_i + uy_i * uy_i;
@@ -120,9 +131,9 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
               return;
             // (dx, dy) = r_j - r_i = -r_ij, so grad_i W_ij = -(dx, dy) f.
             const double f = kernel.gradient_factor(std::sqrt(r2));
-            const double common = p.mass[i] * p.mass[j] / (p.density[i] * rho_j);
+            const double common = p.mass[i] * p.current_volume[j] / p.density[i]; // m_i m_j/(rho_i rho_j)
             const double pressure_term = -(p.pressure[i] + p_j) * f;
-            const double correction = viscous.corrected ? 1.0 / p.viscous_moment[i] : 1.0;
+            const double correction = viscous.corrected ? p.inverse_viscous_moment[i] : 1.0;
             const double viscous_term = two_eta * r2 * f / (r2 + regularisation) * correction;
             // m_i a_i(from j) = common * (pressure_term * (-dx) + viscous_term * (w_i - w_j))
             fx -= common * (-pressure_term * dx + viscous_term * (p.viscous_vx[i] - wx_j));

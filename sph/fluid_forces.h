@@ -5,8 +5,8 @@
 //   viscosity   a_i += sum_j m_j 2 eta0 (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2)) v~_ij
 //               (Morris, Fox & Zhu 1997, eq. 8; v~ uses the wall-extrapolated velocities)
 //   body force  a_i += g
-// With the corrected operator the viscous pair term is scaled by 2/(K_i + K_j)
-// (1/K_i towards boundary particles), where
+// With the corrected operator the viscous pair term is scaled by (1/K_i + 1/K_j)/2
+// (1/K_i towards boundary particles, whose own support is cut by the wall), where
 //   K_i = -1/2 sum_j V_j r_ij^2 G_ij,  G_ij = r_ij . grad_i W_ij / (r_ij^2 + 0.01 h^2)
 // is the discrete second moment of the operator: K = 1 for the continuous kernel, but
 // about 0.96 on a lattice with h = 1.3 dp, which otherwise lowers the effective
@@ -38,7 +38,8 @@ struct ViscousModel {
   bool corrected = true;   // scale by the discrete second moment K (see above)
 };
 
-/// Fills ax, ay, drho_dt and viscous_moment_next of the fluid particles (boundary: zero).
+/// Fills ax, ay, drho_dt and inverse_viscous_moment_next of the fluid particles
+/// (boundary particles: zero). Needs current_volume = m/rho of every particle.
 template <typename Kernel>
 FluidRateSummary compute_fluid_rates(ParticleArrays& particles, const CellList& cells,
                                      const Kernel& kernel, const ViscousModel& viscous,

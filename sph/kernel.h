@@ -31,6 +31,12 @@ struct WendlandC2 {
     const double t = 1.0 - 0.5 * q;
     return -5.0 * normalisation * t * t * t * inv_h * inv_h;
   }
+  // The same without a branch (0 beyond the support, finite at r = 0): vectorises.
+  double gradient_factor_branchless(double r) const {
+    const double s = 1.0 - 0.5 * r * inv_h;
+    const double t = s > 0.0 ? s : 0.0; // (std::fmax is a libm call without -ffast-math)
+    return -5.0 * normalisation * inv_h * inv_h * t * t * t;
+  }
 };
 
 struct QuinticSpline {
@@ -64,6 +70,15 @@ struct QuinticSpline {
     if (q < 1.0)
       dw -= 75.0 * p4(1.0 - q);
     return normalisation * dw * inv_h / r;
+  }
+  double gradient_factor_branchless(double r) const {
+    const double q = r * inv_h;
+    auto positive = [](double v) { return v > 0.0 ? v : 0.0; };
+    const double a = positive(3.0 - q), b = positive(2.0 - q), c = positive(1.0 - q);
+    const double a2 = a * a, b2 = b * b, c2 = c * c;
+    const double dw = -5.0 * a2 * a2 + 30.0 * b2 * b2 - 75.0 * c2 * c2; // 0 at q = 0
+    const double r_safe = r > 1e-12 * h ? r : 1e-12 * h;
+    return normalisation * dw * inv_h / r_safe;
   }
 };
 

@@ -7,9 +7,9 @@ namespace magchain::sph {
 
 void ParticleArrays::resize(std::size_t n) {
   for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &volume, &density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy,
-                  &ax, &ay, &drho_dt, &viscous_moment_next})
+                  &ax, &ay, &drho_dt, &inverse_viscous_moment_next, &current_volume})
     a->resize(n, 0.0);
-  viscous_moment.resize(n, 1.0);
+  inverse_viscous_moment.resize(n, 1.0);
   kind.resize(n, 0);
   body.resize(n, -1);
   id.resize(n, 0);
@@ -28,8 +28,9 @@ void ParticleArrays::push_back(double px, double py, double pvx, double pvy, dou
   kind.push_back(static_cast<std::uint8_t>(pkind));
   body.push_back(pbody);
   id.push_back(pid);
-  viscous_moment.push_back(1.0);
-  viscous_moment_next.push_back(1.0);
+  inverse_viscous_moment.push_back(1.0);
+  inverse_viscous_moment_next.push_back(1.0);
+  current_volume.push_back(pvolume);
   for (auto* a : {&density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy, &ax, &ay, &drho_dt})
     a->push_back(0.0);
 }
@@ -58,7 +59,7 @@ void ParticleArrays::permute(const std::vector<std::uint32_t>& order, ParticleAr
   permute_array(kind, scratch.kind, order);
   permute_array(body, scratch.body, order);
   permute_array(id, scratch.id, order);
-  permute_array(viscous_moment, scratch.viscous_moment, order);
+  permute_array(inverse_viscous_moment, scratch.inverse_viscous_moment, order);
   // Leap-frog needs last step's rates: they travel with the particles too.
   permute_array(ax, scratch.ax, order);
   permute_array(ay, scratch.ay, order);

@@ -20,14 +20,15 @@ struct ParticleArrays {
   std::vector<std::uint8_t> kind;      // ParticleKind
   std::vector<std::int32_t> body;      // boundary body index, -1 for fluid
   std::vector<std::int64_t> id;        // identity, stable under reordering
-  std::vector<double> viscous_moment;  // K_i of the corrected viscous operator (fluid_forces.h)
+  std::vector<double> inverse_viscous_moment; // 1/K_i of the corrected viscous operator (fluid_forces.h)
   // Per step, not reordered: the state at the force evaluation time t_n.
   std::vector<double> density;                // rho^n (boundary: extrapolated)
   std::vector<double> velocity_x, velocity_y; // v^n (boundary: rigid-body velocity)
   std::vector<double> pressure;
   std::vector<double> viscous_vx, viscous_vy; // velocity seen by the viscous term
   std::vector<double> ax, ay, drho_dt;
-  std::vector<double> viscous_moment_next; // K_i at the current positions, used next step
+  std::vector<double> inverse_viscous_moment_next; // 1/K_i at the current positions, used next step
+  std::vector<double> current_volume;              // V = m / rho at t_n (boundary: dp^2)
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);

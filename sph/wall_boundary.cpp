@@ -62,6 +62,7 @@ void extrapolate_boundary_state(ParticleArrays& p, const CellList& cells, const 
     p.pressure[w] = pressure;
     p.density[w] = eos.density(pressure);
     p.mass[w] = p.density[w] * p.volume[w];
+    p.current_volume[w] = p.volume[w];
     p.viscous_vx[w] = viscous_vx;
     p.viscous_vy[w] = viscous_vy;
   }

@@ -73,6 +73,7 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
     p.viscous_vy[i] = p.velocity_y[i];
     p.density[i] = p.rho[i] + half_dt * p.drho_dt[i];
     p.pressure[i] = eos_.pressure(p.density[i]);
+    p.current_volume[i] = p.mass[i] / p.density[i];
   }
   extrapolate_boundary_state(p, cells_, kernel, eos_, motions, fluid_.body_force_x,
                              fluid_.body_force_y);
@@ -81,11 +82,12 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
   if (first_step_ && viscous.corrected) {
     // K_i of the initial positions before the first real evaluation.
     compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
-    std::swap(p.viscous_moment, p.viscous_moment_next);
+    std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
   }
   rates_ = compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
   compute_boundary_loads(p, cells_, kernel, viscous, motions, loads_, load_scratch_);
-  std::swap(p.viscous_moment, p.viscous_moment_next); // K at x^n, for the next step
+  if (viscous.corrected) // 1/K at x^n, for the next step
+    std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
   StepProblem problem;
   if (!rates_.finite) {
     std::ostringstream message;
