@@ -175,6 +175,7 @@ struct MagnetostaticSolver::Impl {
   SparsityPattern sparsity;
   SparseMatrix<double> matrix;
   Vector<double> solution, rhs;
+  std::unique_ptr<TrilinosWrappers::PreconditionAMG> amg; // reset whenever the matrix graph changes
   FittedMesh mesh;
   // mesh reuse: centres (mesh frame) when the mesh was generated and now
   std::vector<std::array<double, 2>> generated_centers;
@@ -183,6 +184,7 @@ struct MagnetostaticSolver::Impl {
   bool periodic() const { return problem.geometry == Geometry::channel; }
 
   void setup_system() {
+    amg.reset();
     dof_handler.distribute_dofs(fe);
     constraints.clear();
     DoFTools::make_hanging_node_constraints(dof_handler, constraints);
@@ -270,16 +272,20 @@ struct MagnetostaticSolver::Impl {
       direct.vmult(solution, rhs);
     } else {
       ensure_mpi_initialized();
-      TrilinosWrappers::PreconditionAMG amg;
-      TrilinosWrappers::PreconditionAMG::AdditionalData data;
-      data.elliptic = true;
-      data.higher_order_elements = fe.degree > 1;
-      data.smoother_sweeps = 2;
-      data.aggregation_threshold = 0.02;
-      amg.initialize(matrix, data);
+      // on a moved (reused) mesh the previous AMG hierarchy still preconditions well, and
+      // the previous solution is the initial guess
+      if (!amg) {
+        amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+        TrilinosWrappers::PreconditionAMG::AdditionalData data;
+        data.elliptic = true;
+        data.higher_order_elements = fe.degree > 1;
+        data.smoother_sweeps = 2;
+        data.aggregation_threshold = 0.02;
+        amg->initialize(matrix, data);
+      }
       SolverControl control(10000, options.solver_tolerance * rhs.l2_norm());
       SolverCG<Vector<double>> cg(control);
-      cg.solve(matrix, solution, rhs, amg);
+      cg.solve(matrix, solution, rhs, *amg);
       iterations = control.last_step();
     }
     constraints.distribute(solution);

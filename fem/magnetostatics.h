@@ -52,7 +52,7 @@ struct FEOptions {
   unsigned int refinement_cycles = 0;
   double refine_fraction = 0.3;         // fraction of the estimated error refined per cycle
   std::string linear_solver = "cg-amg"; // cg-amg | direct
-  double solver_tolerance = 1e-12;      // CG: relative to |rhs|
+  double solver_tolerance = 1e-10;      // CG: relative to |rhs|
   // Mesh sizes of the generated mesh in cylinder radii (after gmsh's quad subdivision).
   double cylinder_mesh_size = 0.2; // on the circles
   double gap_cells = 3.0;          // cells across the narrowest gap between surfaces

@@ -21,7 +21,7 @@ void declare_fe_parameters(dealii::ParameterHandler& prm) {
                     "Fraction of the estimated error whose cells are refined per cycle");
   prm.declare_entry("linear solver", "cg-amg", Selection("cg-amg|direct"),
                     "cg-amg: CG with Trilinos ML AMG; direct: UMFPACK (small problems)");
-  prm.declare_entry("solver tolerance", "1e-12", Anything(),
+  prm.declare_entry("solver tolerance", "1e-10", Anything(),
                     "CG stopping tolerance relative to the norm of the right-hand side");
   prm.declare_entry("free space radius", "200", Anything(),
                     "Free space: radius of the outer circle in cylinder radii (beyond the "

@@ -16,7 +16,7 @@ struct FESettings {
   unsigned int refinement_cycles = 0;   // adaptive (flux-jump) cycles after the initial mesh
   double refine_fraction = 0.3;         // fixed-fraction marking
   std::string linear_solver = "cg-amg"; // cg-amg | direct
-  double solver_tolerance = 1e-12;      // CG, relative to |rhs|
+  double solver_tolerance = 1e-10;      // CG, relative to |rhs|
   double free_space_radius = 200.0;     // free space: outer circle radius in cylinder radii
   std::string free_space_boundary = "dipole robin"; // dipole robin | dirichlet
   double cylinder_mesh_size = 0.2;                  // cell size on the circles [radii]

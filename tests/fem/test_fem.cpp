@@ -143,8 +143,9 @@ TEST(FEChannel, PeriodicShiftGivesSameForces) {
   for (std::size_t i = 0; i < 3; ++i) {
     const double scale = std::hypot(r0.loads[i].force_x, r0.loads[i].force_y);
     EXPECT_GT(scale, 1e-3 * force_scale());
-    EXPECT_NEAR(r0.loads[i].force_x, r1.loads[i].force_x, 1e-9 * scale);
-    EXPECT_NEAR(r0.loads[i].force_y, r1.loads[i].force_y, 1e-9 * scale);
+    // the same mesh up to round-off: equal to the CG tolerance
+    EXPECT_NEAR(r0.loads[i].force_x, r1.loads[i].force_x, 1e-7 * scale);
+    EXPECT_NEAR(r0.loads[i].force_y, r1.loads[i].force_y, 1e-7 * scale);
     // a different mesh: equal to the discretisation error of this coarse mesh (~5e-4)
     EXPECT_NEAR(r0.loads[i].force_x, r2.loads[i].force_x, 2e-3 * scale);
     EXPECT_NEAR(r0.loads[i].force_y, r2.loads[i].force_y, 2e-3 * scale);
