@@ -9,34 +9,37 @@ namespace magchain::sph {
 void CellList::setup(double length, double y_min, double y_max, double support) {
   length_ = length;
   y_min_ = y_min;
-  cells_x_ = static_cast<long>(std::floor(length / support));
-  if (cells_x_ < 3)
-    throw std::invalid_argument("CellList: the periodic length must hold three kernel supports");
-  cells_y_ = std::max(1L, static_cast<long>(std::ceil((y_max - y_min) / support)));
+  const double width = support / subdivisions;
+  cells_x_ = static_cast<long>(std::floor(length / width));
+  if (cells_x_ < 2 * subdivisions + 1)
+    throw std::invalid_argument("CellList: the periodic length must hold 2.5 kernel supports");
+  cells_y_ = std::max(1L, static_cast<long>(std::ceil((y_max - y_min) / width)));
   inverse_cell_width_x_ = cells_x_ / length;
-  // Cells in y exactly `support` high: the top row may extend beyond y_max.
-  inverse_cell_width_y_ = 1.0 / support;
+  // Cells in y exactly `width` high: the top row may extend beyond y_max.
+  inverse_cell_width_y_ = 1.0 / width;
   cell_start_.assign(cell_count() + 1, 0);
   cursor_.assign(cell_count(), 0);
   spans_.assign(max_spans * cell_count(), NeighbourSpan{0, 0, 0.0});
   span_count_.assign(cell_count(), 0);
+  const long reach = subdivisions;
   auto cell_index = [this](long cx, long cy) { return static_cast<std::uint32_t>(cy * cells_x_ + cx); };
   for (long cy = 0; cy < cells_y_; ++cy) {
     for (long cx = 0; cx < cells_x_; ++cx) {
       const std::size_t cell = cy * cells_x_ + cx;
       NeighbourSpan* spans = &spans_[max_spans * cell];
       int count = 0;
-      for (long row = cy - 1; row <= cy + 1; ++row) {
+      for (long row = cy - reach; row <= cy + reach; ++row) {
         if (row < 0 || row >= cells_y_)
           continue;
-        if (cx == 0) { // left neighbour is the last cell of the row, one period to the left
-          spans[count++] = {cell_index(0, row), cell_index(1, row), 0.0};
-          spans[count++] = {cell_index(cells_x_ - 1, row), cell_index(cells_x_ - 1, row), -length};
-        } else if (cx == cells_x_ - 1) {
-          spans[count++] = {cell_index(cx - 1, row), cell_index(cx, row), 0.0};
-          spans[count++] = {cell_index(0, row), cell_index(0, row), length};
+        const long first = cx - reach, last = cx + reach;
+        if (first < 0) { // part of the range is one period to the left
+          spans[count++] = {cell_index(0, row), cell_index(last, row), 0.0};
+          spans[count++] = {cell_index(first + cells_x_, row), cell_index(cells_x_ - 1, row), -length};
+        } else if (last >= cells_x_) {
+          spans[count++] = {cell_index(first, row), cell_index(cells_x_ - 1, row), 0.0};
+          spans[count++] = {cell_index(0, row), cell_index(last - cells_x_, row), length};
         } else {
-          spans[count++] = {cell_index(cx - 1, row), cell_index(cx + 1, row), 0.0};
+          spans[count++] = {cell_index(first, row), cell_index(last, row), 0.0};
         }
       }
       span_count_[cell] = static_cast<std::uint8_t>(count);

@@ -19,9 +19,12 @@ public:
     std::uint32_t first_cell, last_cell;
     double shift_x; // subtract from our x to meet the span's particles (periodic image)
   };
-  static constexpr int max_spans = 6; // 3 rows, each split in two at the periodic seam
+  /// Cells are support / subdivisions wide; the neighbourhood is (2 subdivisions + 1)^2
+  /// cells (finer cells: fewer candidate pairs beyond the support).
+  static constexpr int subdivisions = 2;
+  static constexpr int max_spans = 2 * (2 * subdivisions + 1); // rows x (split at the seam)
 
-  /// Cells at least `support` wide; y cells cover [y_min, y_max] (outside is clamped).
+  /// Cells at least support/subdivisions wide; y cells cover [y_min, y_max] (outside is clamped).
   void setup(double length, double y_min, double y_max, double support);
 
   /// Fills `order` (new index -> old index) sorting particles by cell; afterwards

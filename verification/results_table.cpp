@@ -76,7 +76,18 @@ void ResultsTable::write(const std::string& directory, const std::string& title,
     csv << "\n";
   }
   std::ofstream md(directory + "/" + name_ + ".md");
-  md << "# " << title << "\n\nProduced by `" << command << "`.\n\n" << notes << "\n\n|";
+  md << "# " << title << "\n\n";
+  if (quick_column != columns_.end()) {
+    std::string full = command;
+    const auto flag = full.find(" --quick");
+    if (flag != std::string::npos)
+      full.erase(flag, 8);
+    md << "Produced by `" << full << "` (rows with quick = 0) and `" << full
+       << " --quick` (quick = 1).\n\n";
+  } else {
+    md << "Produced by `" << command << "`.\n\n";
+  }
+  md << notes << "\n\n|";
   for (const auto& column : columns_)
     md << " " << column << " |";
   md << "\n|";

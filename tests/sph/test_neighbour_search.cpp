@@ -70,10 +70,11 @@ TEST(CellList, CountsParticlesOutsideTheBand) {
   cells.setup(1.0, 0.0, 1.0, 0.3);
   std::vector<double> x{0.5, 0.5, 0.5}, y{0.5, -0.1, 1.5};
   std::vector<std::uint32_t> order;
-  EXPECT_EQ(cells.build(x, y, order), 2u); // y = -0.1 below, y = 1.5 above the rows (to 1.2)
+  EXPECT_EQ(cells.build(x, y, order), 2u); // y = -0.1 below, y = 1.5 above the rows (to 1.05)
 }
 
 TEST(CellList, RejectsPeriodTooShort) {
   CellList cells;
-  EXPECT_THROW(cells.setup(0.5, 0, 1, 0.2), std::invalid_argument);
+  EXPECT_THROW(cells.setup(0.45, 0, 1, 0.2), std::invalid_argument); // 4 cells < 5
+  EXPECT_NO_THROW(cells.setup(0.5, 0, 1, 0.2));
 }
