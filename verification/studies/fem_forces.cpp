@@ -292,6 +292,15 @@ int run_fem_forces(const verification::StudyOptions& study) {
       for (double chi : chis)
         free_space_case(t, "pair", name, pair(gap, angle), chi, gap, 2, 0.2, true);
 
+  // the target gap a/18.75 at finer resolutions: Q2 h = a/10 and Q3 h = a/5
+  if (!quick)
+    for (const auto& [name, angle] : orientations)
+      for (double chi : chis)
+        for (const auto& [degree, h] :
+             std::vector<std::pair<unsigned int, double>>{{2, 0.1}, {3, 0.2}})
+          free_space_case(t, "pair fine", name, pair(1 / 18.75, angle), chi, 1 / 18.75, degree, h,
+                          false);
+
   // triples at gap a/18.75
   {
     const double g = 1 / 18.75, D = 2 * a + g;
