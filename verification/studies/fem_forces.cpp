@@ -152,7 +152,7 @@ void free_space_case(Table& t, const std::string& test, const std::string& confi
     Row row{test, configuration, chi, gap, degree, h};
     row.formula = formula == fem::ForceFormula::volume ? "volume" : "surface";
     row.error = vector_error(loads, ref, k);
-    row.quantity = "|F| cyl " + std::to_string(k + 1);
+    row.quantity = "norm F cyl " + std::to_string(k + 1);
     row.computed = std::hypot(loads[k].force_x, loads[k].force_y) / (mu0 * H0 * H0 * a);
     row.reference = std::hypot(ref[k].force_x, ref[k].force_y) / (mu0 * H0 * H0 * a);
     row.dofs = r.dofs;
@@ -206,7 +206,7 @@ void channel_case(Table& t, const std::string& test, const std::string& configur
     const double t0 = now();
     const auto r = solver.solve(p.centers);
     const double t1 = now();
-    Row row{test, configuration, chi, gap, degree, h, "volume", "max|F| chain"};
+    Row row{test, configuration, chi, gap, degree, h, "volume", "max norm F chain"};
     std::size_t k = 0;
     for (std::size_t i = 0; i < ref.loads.size(); ++i)
       if (std::hypot(ref.loads[i].force_x, ref.loads[i].force_y) >
@@ -269,7 +269,7 @@ int run_fem_forces(const verification::StudyOptions& study) {
     for (const auto formula : {0, 1}) {
       const auto& l = formula == 0 ? r.volume_loads[0] : r.surface_loads[0];
       Row f{"single",        "zero force", chi, 0, 2, 0.2, formula == 0 ? "volume" : "surface",
-            "|F| (absolute)"};
+            "norm F (absolute)"};
       f.computed = std::hypot(l.force_x, l.force_y) / (mu0 * H0 * H0 * a);
       f.reference = 0;
       f.error = f.computed;
