@@ -22,7 +22,9 @@ void CellList::setup(double length, double y_min, double y_max, double support) 
   spans_.assign(max_spans * cell_count(), NeighbourSpan{0, 0, 0.0});
   span_count_.assign(cell_count(), 0);
   const long reach = subdivisions;
-  auto cell_index = [this](long cx, long cy) { return static_cast<std::uint32_t>(cy * cells_x_ + cx); };
+  auto cell_index = [this](long cx, long cy) {
+    return static_cast<std::uint32_t>(cy * cells_x_ + cx);
+  };
   for (long cy = 0; cy < cells_y_; ++cy) {
     for (long cx = 0; cx < cells_x_; ++cx) {
       const std::size_t cell = cy * cells_x_ + cx;
@@ -34,7 +36,8 @@ void CellList::setup(double length, double y_min, double y_max, double support) 
         const long first = cx - reach, last = cx + reach;
         if (first < 0) { // part of the range is one period to the left
           spans[count++] = {cell_index(0, row), cell_index(last, row), 0.0};
-          spans[count++] = {cell_index(first + cells_x_, row), cell_index(cells_x_ - 1, row), -length};
+          spans[count++] = {cell_index(first + cells_x_, row), cell_index(cells_x_ - 1, row),
+                            -length};
         } else if (last >= cells_x_) {
           spans[count++] = {cell_index(first, row), cell_index(cells_x_ - 1, row), 0.0};
           spans[count++] = {cell_index(0, row), cell_index(last - cells_x_, row), length};

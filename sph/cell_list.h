@@ -43,7 +43,9 @@ public:
   std::uint32_t cell_of_particle(std::size_t i) const { return particle_cell_[i]; }
   std::uint32_t begin(std::uint32_t cell) const { return cell_start_[cell]; }
   std::uint32_t end(std::uint32_t cell) const { return cell_start_[cell + 1]; }
-  const NeighbourSpan* neighbour_spans(std::uint32_t cell) const { return &spans_[max_spans * cell]; }
+  const NeighbourSpan* neighbour_spans(std::uint32_t cell) const {
+    return &spans_[max_spans * cell];
+  }
   int neighbour_span_count(std::uint32_t cell) const { return span_count_[cell]; }
   /// Particle range [begin, end) of a span.
   std::uint32_t span_begin(const NeighbourSpan& s) const { return cell_start_[s.first_cell]; }
@@ -70,17 +72,16 @@ public:
     }
   }
 
-
 private:
   double length_ = 0, y_min_ = 0;
   double inverse_cell_width_x_ = 0, inverse_cell_width_y_ = 0;
   long cells_x_ = 0, cells_y_ = 0;
-  std::vector<std::uint32_t> cell_start_;     // size cells + 1
-  std::vector<std::uint32_t> particle_cell_;  // per particle (sorted order)
-  std::vector<std::uint32_t> unsorted_cell_;  // scratch
-  std::vector<std::uint32_t> cursor_;         // scratch
-  std::vector<NeighbourSpan> spans_;          // max_spans per cell
-  std::vector<std::uint8_t> span_count_;      // spans used per cell
+  std::vector<std::uint32_t> cell_start_;    // size cells + 1
+  std::vector<std::uint32_t> particle_cell_; // per particle (sorted order)
+  std::vector<std::uint32_t> unsorted_cell_; // scratch
+  std::vector<std::uint32_t> cursor_;        // scratch
+  std::vector<NeighbourSpan> spans_;         // max_spans per cell
+  std::vector<std::uint8_t> span_count_;     // spans used per cell
 };
 
 } // namespace magchain::sph

@@ -41,7 +41,8 @@ ParticleArrays build_channel_particles(const ChannelLattice& lattice, LatticeInf
           inside = static_cast<int>(k);
       }
       if (inside >= 0)
-        particles.push_back(x, y, 0, 0, rho0, volume, ParticleKind::boundary, 2 + inside, next_id++);
+        particles.push_back(x, y, 0, 0, rho0, volume, ParticleKind::boundary, 2 + inside,
+                            next_id++);
       else
         particles.push_back(x, y, 0, 0, rho0, volume, ParticleKind::fluid, -1, next_id++);
     }

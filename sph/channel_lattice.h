@@ -13,17 +13,17 @@ namespace magchain::sph {
 
 struct ChannelLattice {
   double length = 0, height = 0;
-  double spacing = 0;          // nominal dp [m]
-  int wall_layers = 3;         // >= kernel support / dp
-  double rest_density = 1000;  // rho0
+  double spacing = 0;         // nominal dp [m]
+  int wall_layers = 3;        // >= kernel support / dp
+  double rest_density = 1000; // rho0
   std::vector<std::array<double, 2>> cylinder_centers;
   double cylinder_radius = 0;
 };
 
 struct LatticeInfo {
-  int cells_x = 0, cells_y = 0;  // fluid lattice size nx, ny
+  int cells_x = 0, cells_y = 0; // fluid lattice size nx, ny
   double spacing_x = 0, spacing_y = 0;
-  double y_min = 0, y_max = 0;   // extent including walls
+  double y_min = 0, y_max = 0; // extent including walls
 };
 
 /// Builds the particles (fluid at rest). Body indices: 0 bottom wall, 1 top wall, 2+k cylinder k.

@@ -31,7 +31,8 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
   bool finite = true;
   std::size_t first_bad = 0;
 
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(max : max_a2, max_v2)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(max               \
+                                                                                 : max_a2, max_v2)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.is_fluid(i)) {
       p.ax[i] = p.ay[i] = p.drho_dt[i] = 0.0;
@@ -56,7 +57,8 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
         const double dx = xs - x[j];
         const double dy = yi - y[j];
         const double r2 = dx * dx + dy * dy;
-        const double f = r2 < support_squared ? kernel.gradient_factor_branchless(std::sqrt(r2)) : 0.0;
+        const double f =
+            r2 < support_squared ? kernel.gradient_factor_branchless(std::sqrt(r2)) : 0.0;
         const double v_j = volume[j];
         // continuity: V_j (v_i - v_j) . grad W, grad W = (dx, dy) f
         div += v_j * ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f;
@@ -131,7 +133,8 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
               return;
             // (dx, dy) = r_j - r_i = -r_ij, so grad_i W_ij = -(dx, dy) f.
             const double f = kernel.gradient_factor(std::sqrt(r2));
-            const double common = p.mass[i] * p.current_volume[j] / p.density[i]; // m_i m_j/(rho_i rho_j)
+            const double common =
+                p.mass[i] * p.current_volume[j] / p.density[i]; // m_i m_j/(rho_i rho_j)
             const double pressure_term = -(p.pressure[i] + p_j) * f;
             const double correction = viscous.corrected ? p.inverse_viscous_moment[i] : 1.0;
             const double viscous_term = two_eta * r2 * f / (r2 + regularisation) * correction;

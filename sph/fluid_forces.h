@@ -2,7 +2,8 @@
 // particle i, summed over its neighbours j (fluid and boundary):
 //   continuity  d rho_i/dt = rho_i sum_j V_j (v_i - v_j) . grad_i W_ij,   V_j = m_j / rho_j
 //   pressure    a_i += - sum_j m_j (p_i + p_j) / (rho_i rho_j) grad_i W_ij
-//   viscosity   a_i += sum_j m_j 2 eta0 (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2)) v~_ij
+//   viscosity   a_i += sum_j m_j 2 eta0 (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2))
+//   v~_ij
 //               (Morris, Fox & Zhu 1997, eq. 8; v~ uses the wall-extrapolated velocities)
 //   body force  a_i += g
 // With the corrected operator the viscous pair term is scaled by (1/K_i + 1/K_j)/2

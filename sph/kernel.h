@@ -1,6 +1,7 @@
 // Smoothing kernels in 2D (h: smoothing length, q = r/h).
 //   Wendland C2:     W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1),               q < 2
-//   quintic spline:  W = 7/(478 pi h^2) [(3-q)^5 - 6(2-q)^5 + 15(1-q)^5], q < 3 (Morris et al. 1997)
+//   quintic spline:  W = 7/(478 pi h^2) [(3-q)^5 - 6(2-q)^5 + 15(1-q)^5], q < 3 (Morris et al.
+//   1997)
 // Each provides W(r) and F(r) = (1/r) dW/dr, so that grad_i W_ij = (r_i - r_j) F(r_ij).
 #pragma once
 

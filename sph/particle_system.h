@@ -12,15 +12,16 @@ enum class ParticleKind : std::uint8_t { fluid = 0, boundary = 1 };
 
 struct ParticleArrays {
   // State integrated in time (leap-frog: velocity and density at half steps).
-  std::vector<double> x, y;            // position [m]
-  std::vector<double> vx, vy;          // fluid: velocity; boundary: rigid-body velocity
-  std::vector<double> rho;             // density [kg/m^3]
-  std::vector<double> mass;            // [kg/m]; boundary: rho_w V (updated each step)
-  std::vector<double> volume;          // reference volume dp^2 [m^2]
-  std::vector<std::uint8_t> kind;      // ParticleKind
-  std::vector<std::int32_t> body;      // boundary body index, -1 for fluid
-  std::vector<std::int64_t> id;        // identity, stable under reordering
-  std::vector<double> inverse_viscous_moment; // 1/K_i of the corrected viscous operator (fluid_forces.h)
+  std::vector<double> x, y;       // position [m]
+  std::vector<double> vx, vy;     // fluid: velocity; boundary: rigid-body velocity
+  std::vector<double> rho;        // density [kg/m^3]
+  std::vector<double> mass;       // [kg/m]; boundary: rho_w V (updated each step)
+  std::vector<double> volume;     // reference volume dp^2 [m^2]
+  std::vector<std::uint8_t> kind; // ParticleKind
+  std::vector<std::int32_t> body; // boundary body index, -1 for fluid
+  std::vector<std::int64_t> id;   // identity, stable under reordering
+  std::vector<double>
+      inverse_viscous_moment; // 1/K_i of the corrected viscous operator (fluid_forces.h)
   // Per step, not reordered: the state at the force evaluation time t_n.
   std::vector<double> density;                // rho^n (boundary: extrapolated)
   std::vector<double> velocity_x, velocity_y; // v^n (boundary: rigid-body velocity)
@@ -35,7 +36,9 @@ struct ParticleArrays {
   /// Appends one particle; the per-step arrays get zeros.
   void push_back(double x, double y, double vx, double vy, double rho, double volume,
                  ParticleKind kind, std::int32_t body, std::int64_t id);
-  bool is_fluid(std::size_t i) const { return kind[i] == static_cast<std::uint8_t>(ParticleKind::fluid); }
+  bool is_fluid(std::size_t i) const {
+    return kind[i] == static_cast<std::uint8_t>(ParticleKind::fluid);
+  }
 
   /// Reorders the state arrays by `order` (new index k takes old index order[k]),
   /// using `scratch` as the buffer (no allocation once sized).

@@ -35,23 +35,22 @@ void extrapolate_boundary_state(ParticleArrays& p, const CellList& cells, const 
     p.velocity_y[w] = vby;
 
     double sum_w = 0, sum_vx = 0, sum_vy = 0, sum_p = 0, sum_rho_rx = 0, sum_rho_ry = 0;
-    cells.for_each_neighbour(
-        x[w], y[w], cells.cell_of_particle(w), kernel.support_squared, x, y, w,
-        [&](std::size_t f, double dx, double dy, double r2) {
-          if (!p.is_fluid(f))
-            return;
-          const double wf = kernel.value(std::sqrt(r2));
-          sum_w += wf;
-          sum_vx += p.velocity_x[f] * wf;
-          sum_vy += p.velocity_y[f] * wf;
-          sum_p += p.pressure[f] * wf;
-          sum_rho_rx += p.density[f] * dx * wf; // dx = x_w - x_f
-          sum_rho_ry += p.density[f] * dy * wf;
-        });
+    cells.for_each_neighbour(x[w], y[w], cells.cell_of_particle(w), kernel.support_squared, x, y, w,
+                             [&](std::size_t f, double dx, double dy, double r2) {
+                               if (!p.is_fluid(f))
+                                 return;
+                               const double wf = kernel.value(std::sqrt(r2));
+                               sum_w += wf;
+                               sum_vx += p.velocity_x[f] * wf;
+                               sum_vy += p.velocity_y[f] * wf;
+                               sum_p += p.pressure[f] * wf;
+                               sum_rho_rx += p.density[f] * dx * wf; // dx = x_w - x_f
+                               sum_rho_ry += p.density[f] * dy * wf;
+                             });
     double pressure, viscous_vx, viscous_vy;
     if (sum_w > 0) {
-      pressure = (sum_p + (body_force_x - abx) * sum_rho_rx + (body_force_y - aby) * sum_rho_ry) /
-                 sum_w;
+      pressure =
+          (sum_p + (body_force_x - abx) * sum_rho_rx + (body_force_y - aby) * sum_rho_ry) / sum_w;
       viscous_vx = 2.0 * vbx - sum_vx / sum_w;
       viscous_vy = 2.0 * vby - sum_vy / sum_w;
     } else {
@@ -69,8 +68,10 @@ void extrapolate_boundary_state(ParticleArrays& p, const CellList& cells, const 
 }
 
 template void extrapolate_boundary_state<WendlandC2>(ParticleArrays&, const CellList&,
-                                                     const WendlandC2&, const LinearEquationOfState&,
-                                                     const std::vector<RigidMotion>&, double, double);
+                                                     const WendlandC2&,
+                                                     const LinearEquationOfState&,
+                                                     const std::vector<RigidMotion>&, double,
+                                                     double);
 template void extrapolate_boundary_state<QuinticSpline>(ParticleArrays&, const CellList&,
                                                         const QuinticSpline&,
                                                         const LinearEquationOfState&,

@@ -11,8 +11,9 @@ namespace magchain::sph {
 
 WCSPHSolver::WCSPHSolver(ParticleArrays particles, const FluidModel& fluid,
                          const SolverGeometry& geometry, std::size_t boundary_bodies)
-    : particles_(std::move(particles)), fluid_(fluid), geometry_(geometry),
-      eos_{fluid.rest_density, fluid.speed_of_sound, fluid.background_pressure},
+    : particles_(std::move(particles)), fluid_(fluid),
+      geometry_(geometry), eos_{fluid.rest_density, fluid.speed_of_sound,
+                                fluid.background_pressure},
       loads_(boundary_bodies) {
   if (geometry.smoothing_length <= 0 || geometry.length <= 0 || geometry.y_max <= geometry.y_min)
     throw std::invalid_argument("WCSPHSolver: invalid geometry");
@@ -20,15 +21,16 @@ WCSPHSolver::WCSPHSolver(ParticleArrays particles, const FluidModel& fluid,
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (particles_.is_fluid(i))
       ++fluid_count_;
-    else if (particles_.body[i] < 0 || static_cast<std::size_t>(particles_.body[i]) >= boundary_bodies)
+    else if (particles_.body[i] < 0 ||
+             static_cast<std::size_t>(particles_.body[i]) >= boundary_bodies)
       throw std::invalid_argument("WCSPHSolver: boundary particle without a valid body");
   }
   scratch_.resize(particles_.size());
 }
 
 double WCSPHSolver::kernel_support() const {
-  const double factor =
-      geometry_.kernel == Kernel::wendland_c2 ? WendlandC2::support_factor : QuinticSpline::support_factor;
+  const double factor = geometry_.kernel == Kernel::wendland_c2 ? WendlandC2::support_factor
+                                                                : QuinticSpline::support_factor;
   return factor * geometry_.smoothing_length;
 }
 
@@ -84,7 +86,8 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
     compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
     std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
   }
-  rates_ = compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
+  rates_ =
+      compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
   compute_boundary_loads(p, cells_, kernel, viscous, motions, loads_, load_scratch_);
   if (viscous.corrected) // 1/K at x^n, for the next step
     std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
@@ -92,8 +95,8 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
   if (!rates_.finite) {
     std::ostringstream message;
     const std::size_t i = rates_.first_bad;
-    message << "non-finite acceleration or density rate at fluid particle " << p.id[i] << " (x = "
-            << p.x[i] << " m, y = " << p.y[i] << " m)";
+    message << "non-finite acceleration or density rate at fluid particle " << p.id[i]
+            << " (x = " << p.x[i] << " m, y = " << p.y[i] << " m)";
     problem = {false, message.str()};
   }
   return problem;

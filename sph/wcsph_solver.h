@@ -23,18 +23,18 @@ namespace magchain::sph {
 enum class Kernel { wendland_c2, quintic_spline };
 
 struct FluidModel {
-  double rest_density = 1000;     // rho0 [kg/m^3]
-  double viscosity = 1e-3;        // eta0 [Pa s]
-  double speed_of_sound = 1;      // c [m/s]
-  double background_pressure = 0; // p_b [Pa]
+  double rest_density = 1000;                // rho0 [kg/m^3]
+  double viscosity = 1e-3;                   // eta0 [Pa s]
+  double speed_of_sound = 1;                 // c [m/s]
+  double background_pressure = 0;            // p_b [Pa]
   double body_force_x = 0, body_force_y = 0; // g [m/s^2]
-  bool corrected_viscosity = true;            // second-moment corrected Morris operator
+  bool corrected_viscosity = true;           // second-moment corrected Morris operator
 };
 
 struct SolverGeometry {
-  double length = 0;             // periodic length L [m]
-  double y_min = 0, y_max = 0;   // extent of all particles, boundaries included [m]
-  double smoothing_length = 0;   // h [m]
+  double length = 0;           // periodic length L [m]
+  double y_min = 0, y_max = 0; // extent of all particles, boundaries included [m]
+  double smoothing_length = 0; // h [m]
   Kernel kernel = Kernel::wendland_c2;
 };
 

@@ -30,7 +30,8 @@ ChannelFlow build_channel_flow(const Scene& scene) {
   lattice.length = scene.domain.length;
   lattice.height = scene.domain.height;
   lattice.spacing = flow.spacing;
-  lattice.wall_layers = static_cast<int>(std::ceil(support_factor * flow.smoothing_length / flow.spacing));
+  lattice.wall_layers =
+      static_cast<int>(std::ceil(support_factor * flow.smoothing_length / flow.spacing));
   lattice.rest_density = scene.fluid.density;
   lattice.cylinder_centers = scene.particles.centers;
   lattice.cylinder_radius = scene.particles.radius;
@@ -50,8 +51,8 @@ ChannelFlow build_channel_flow(const Scene& scene) {
   fluid.rest_density = scene.fluid.density;
   fluid.viscosity = scene.fluid.viscosity;
   fluid.speed_of_sound = flow.speed_of_sound;
-  fluid.background_pressure =
-      scene.sph.background_pressure * scene.fluid.density * flow.speed_of_sound * flow.speed_of_sound;
+  fluid.background_pressure = scene.sph.background_pressure * scene.fluid.density *
+                              flow.speed_of_sound * flow.speed_of_sound;
   fluid.corrected_viscosity = scene.sph.corrected_viscosity;
   sph::SolverGeometry geometry;
   geometry.length = scene.domain.length;
@@ -59,7 +60,8 @@ ChannelFlow build_channel_flow(const Scene& scene) {
   geometry.y_max = flow.lattice.y_max;
   geometry.smoothing_length = flow.smoothing_length;
   geometry.kernel = kernel;
-  flow.solver = std::make_unique<sph::WCSPHSolver>(std::move(particles), fluid, geometry, flow.bodies);
+  flow.solver =
+      std::make_unique<sph::WCSPHSolver>(std::move(particles), fluid, geometry, flow.bodies);
 
   // Constant time step: acoustic CFL with the wall speed, and the viscous limit.
   const double h = flow.smoothing_length;
@@ -95,8 +97,8 @@ void ChannelFlow::wall_displacements(double t, double dt,
   d[1] = {s, 0.0, 0.0};
 }
 
-void wall_shear_stress(const std::vector<sph::BodyLoad>& loads, double length,
-                       double& sigma_bottom, double& sigma_top) {
+void wall_shear_stress(const std::vector<sph::BodyLoad>& loads, double length, double& sigma_bottom,
+                       double& sigma_top) {
   sigma_bottom = loads[0].force_x / length;
   sigma_top = -loads[1].force_x / length;
 }

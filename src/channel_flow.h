@@ -34,7 +34,7 @@ ChannelFlow build_channel_flow(const Scene& scene);
 
 /// Wall shear stresses of eq. (1) from the loads on the walls: sigma_bottom = F_x(bottom)/L,
 /// sigma_top = -F_x(top)/L (traction sigma . n with n into the fluid).
-void wall_shear_stress(const std::vector<sph::BodyLoad>& loads, double length,
-                       double& sigma_bottom, double& sigma_top);
+void wall_shear_stress(const std::vector<sph::BodyLoad>& loads, double length, double& sigma_bottom,
+                       double& sigma_top);
 
 } // namespace magchain

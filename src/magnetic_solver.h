@@ -21,9 +21,9 @@ struct CylinderLoad {
 };
 
 struct MagneticForceReport {
-  std::vector<CylinderLoad> loads;     // one per cylinder, in input order
-  std::string method;                  // e.g. "fe-volume", "sph-ring"
-  double error_indicator = 0;          // solver's own estimate (relative), 0 if none
+  std::vector<CylinderLoad> loads; // one per cylinder, in input order
+  std::string method;              // e.g. "fe-volume", "sph-ring"
+  double error_indicator = 0;      // solver's own estimate (relative), 0 if none
   double wall_time_s = 0;
 };
 

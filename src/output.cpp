@@ -162,8 +162,8 @@ void ParticleSnapshotWriter::write_xdmf() const {
     auto attribute = [&](const char* name, const char* type, const char* dims, const char* number,
                          int precision) {
       x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << type
-        << "\" Center=\"Node\"><DataItem Dimensions=\"" << n << dims << "\" NumberType=\""
-        << number << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << g << "/" << name
+        << "\" Center=\"Node\"><DataItem Dimensions=\"" << n << dims << "\" NumberType=\"" << number
+        << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << g << "/" << name
         << "</DataItem></Attribute>\n";
     };
     attribute("velocity", "Vector", " 3", "Float", 8);

@@ -17,7 +17,9 @@ class JsonObject {
 public:
   JsonObject& set(const std::string& key, double value);
   JsonObject& set(const std::string& key, const std::string& value);
-  JsonObject& set(const std::string& key, const char* value) { return set(key, std::string(value)); }
+  JsonObject& set(const std::string& key, const char* value) {
+    return set(key, std::string(value));
+  }
   JsonObject& set(const std::string& key, bool value);
   JsonObject& set(const std::string& key, long value);
   JsonObject& set(const std::string& key, const JsonObject& value);

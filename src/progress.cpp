@@ -21,7 +21,9 @@ void ProgressReporter::update(long step, double time) {
   print(step, time, false);
 }
 
-void ProgressReporter::finish(long step, double time) { print(step, time, true); }
+void ProgressReporter::finish(long step, double time) {
+  print(step, time, true);
+}
 
 void ProgressReporter::print(long step, double time, bool final) {
   const double elapsed =
@@ -29,7 +31,8 @@ void ProgressReporter::print(long step, double time, bool final) {
   const double fraction = end_time_ > 0 ? time / end_time_ : 0;
   const double rate = elapsed > 0 ? step / elapsed : 0;
   const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
-  std::fprintf(stderr, "%s%5.1f %%  t = %.5g s  step %ld  %.0f steps/s  elapsed %.0f s  ETA %.0f s%s",
+  std::fprintf(stderr,
+               "%s%5.1f %%  t = %.5g s  step %ld  %.0f steps/s  elapsed %.0f s  ETA %.0f s%s",
                terminal_ ? "\r" : "", 100 * fraction, time, step, rate, elapsed, eta,
                (terminal_ && !final) ? "   " : "\n");
   std::fflush(stderr);

@@ -6,12 +6,15 @@
 
 namespace magchain {
 
-double HarmonicFit::amplitude(int k) const { return std::hypot(sine[k], cosine[k]); }
+double HarmonicFit::amplitude(int k) const {
+  return std::hypot(sine[k], cosine[k]);
+}
 
 HarmonicFit fit_harmonics(const std::vector<double>& time, const std::vector<double>& stress,
                           double omega, double t_begin, double t_end) {
   constexpr int unknowns = 7;
-  Eigen::Matrix<double, unknowns, unknowns> normal = Eigen::Matrix<double, unknowns, unknowns>::Zero();
+  Eigen::Matrix<double, unknowns, unknowns> normal =
+      Eigen::Matrix<double, unknowns, unknowns>::Zero();
   Eigen::Matrix<double, unknowns, 1> rhs = Eigen::Matrix<double, unknowns, 1>::Zero();
   HarmonicFit fit;
   auto basis = [omega](double t) {

@@ -25,23 +25,23 @@ HarmonicFit fit_harmonics(const std::vector<double>& time, const std::vector<dou
                           double angular_frequency, double t_begin, double t_end);
 
 struct OscillatoryRheology {
-  double modulus = 0;          // |G*| [Pa]
-  double phase_angle_deg = 0;  // Psi [deg], in (-180, 180]
-  double storage_modulus = 0;  // G' [Pa]
-  double loss_modulus = 0;     // G'' [Pa]
-  double dynamic_viscosity = 0;       // eta' = G''/w [Pa s]
-  double out_of_phase_viscosity = 0;  // eta'' = G'/w [Pa s]
-  double third_harmonic_ratio = 0;    // |sigma_3| / |sigma_1|
-  double fifth_harmonic_ratio = 0;    // |sigma_5| / |sigma_1|
+  double modulus = 0;                // |G*| [Pa]
+  double phase_angle_deg = 0;        // Psi [deg], in (-180, 180]
+  double storage_modulus = 0;        // G' [Pa]
+  double loss_modulus = 0;           // G'' [Pa]
+  double dynamic_viscosity = 0;      // eta' = G''/w [Pa s]
+  double out_of_phase_viscosity = 0; // eta'' = G'/w [Pa s]
+  double third_harmonic_ratio = 0;   // |sigma_3| / |sigma_1|
+  double fifth_harmonic_ratio = 0;   // |sigma_5| / |sigma_1|
 };
 
 OscillatoryRheology oscillatory_rheology(const HarmonicFit& fit, double strain_amplitude,
                                          double angular_frequency);
 
 struct SteadyShearResult {
-  double sigma_star = 0;    // <sigma> / (gdot0 eta0) over the last window
+  double sigma_star = 0; // <sigma> / (gdot0 eta0) over the last window
   double previous_window = 0;
-  bool settled = false;     // two successive windows agree within the tolerance
+  bool settled = false; // two successive windows agree within the tolerance
   int windows = 0;
 };
 

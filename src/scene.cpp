@@ -105,7 +105,8 @@ void apply_override(ParameterHandler& prm, const std::string& assignment) {
   while (std::getline(parts, part, '/'))
     sections.push_back(trim(part));
   if (sections.size() < 2)
-    throw InputError("--set '" + assignment + "': the parameter needs its section, e.g. Fluid/viscosity");
+    throw InputError("--set '" + assignment +
+                     "': the parameter needs its section, e.g. Fluid/viscosity");
   const std::string name = sections.back();
   sections.pop_back();
   // enter_subsection() creates missing sections silently, so check names first.
@@ -123,8 +124,8 @@ void apply_override(ParameterHandler& prm, const std::string& assignment) {
   } catch (const std::exception& e) {
     for (std::size_t i = 0; i < sections.size(); ++i)
       prm.leave_subsection();
-    throw InputError("--set: invalid value '" + value + "' for " + path + " (" + one_line(e.what()) +
-                     ")");
+    throw InputError("--set: invalid value '" + value + "' for " + path + " (" +
+                     one_line(e.what()) + ")");
   }
   for (std::size_t i = 0; i < sections.size(); ++i)
     prm.leave_subsection();
@@ -134,7 +135,8 @@ Scene parse_scene(ParameterHandler& prm) {
   Scene scene;
 
   prm.enter_subsection("Domain");
-  scene.domain.type = prm.get("type") == "free space" ? DomainType::free_space : DomainType::channel;
+  scene.domain.type =
+      prm.get("type") == "free space" ? DomainType::free_space : DomainType::channel;
   scene.domain.length = quantity(prm, "Domain", "length", Dimension::length);
   scene.domain.height = quantity(prm, "Domain", "height", Dimension::length);
   prm.leave_subsection();
@@ -147,7 +149,9 @@ Scene parse_scene(ParameterHandler& prm) {
 
   prm.enter_subsection("Flow");
   const std::string mode = prm.get("mode");
-  scene.flow.mode = mode == "saos" ? FlowMode::saos : mode == "steady" ? FlowMode::steady : FlowMode::rest;
+  scene.flow.mode = mode == "saos"     ? FlowMode::saos
+                    : mode == "steady" ? FlowMode::steady
+                                       : FlowMode::rest;
   scene.flow.shear_rate_amplitude =
       quantity(prm, "Flow", "shear rate amplitude", Dimension::strain_rate);
   scene.flow.angular_frequency =
@@ -159,7 +163,8 @@ Scene parse_scene(ParameterHandler& prm) {
   prm.enter_subsection("Particles");
   scene.particles.radius = quantity(prm, "Particles", "radius", Dimension::length);
   scene.particles.centers = parse_centers(prm.get("centers"), 1.0);
-  scene.particles.susceptibility = parse_list(prm.get("susceptibility"), "Particles/susceptibility");
+  scene.particles.susceptibility =
+      parse_list(prm.get("susceptibility"), "Particles/susceptibility");
   if (scene.particles.susceptibility.size() == 1 && scene.particles.count() > 1)
     scene.particles.susceptibility.assign(scene.particles.count(),
                                           scene.particles.susceptibility.front());
@@ -188,8 +193,8 @@ Scene parse_scene(ParameterHandler& prm) {
   scene.sph.particle_spacing = quantity(prm, "SPH", "particle spacing", Dimension::length);
   scene.sph.smoothing_length_factor =
       quantity(prm, "SPH", "smoothing length factor", Dimension::dimensionless);
-  scene.sph.kernel = prm.get("kernel") == "quintic spline" ? KernelKind::quintic_spline
-                                                           : KernelKind::wendland_c2;
+  scene.sph.kernel =
+      prm.get("kernel") == "quintic spline" ? KernelKind::quintic_spline : KernelKind::wendland_c2;
   scene.sph.density_variation = quantity(prm, "SPH", "density variation", Dimension::dimensionless);
   scene.sph.speed_of_sound = quantity(prm, "SPH", "speed of sound", Dimension::velocity);
   scene.sph.background_pressure =
@@ -197,8 +202,8 @@ Scene parse_scene(ParameterHandler& prm) {
   scene.sph.cfl_number = quantity(prm, "SPH", "CFL number", Dimension::dimensionless);
   scene.sph.viscous_time_step_factor =
       quantity(prm, "SPH", "viscous time step factor", Dimension::dimensionless);
-  scene.sph.viscosity =
-      prm.get("viscosity") == "implicit" ? ViscosityTreatment::implicit_ : ViscosityTreatment::explicit_;
+  scene.sph.viscosity = prm.get("viscosity") == "implicit" ? ViscosityTreatment::implicit_
+                                                           : ViscosityTreatment::explicit_;
   scene.sph.corrected_viscosity = prm.get("viscous operator") == "corrected morris";
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
   prm.leave_subsection();
@@ -207,7 +212,8 @@ Scene parse_scene(ParameterHandler& prm) {
   scene.time.periods = quantity(prm, "Time", "periods", Dimension::dimensionless);
   scene.time.end_strain = quantity(prm, "Time", "end strain", Dimension::dimensionless);
   scene.time.end_time = quantity(prm, "Time", "end time", Dimension::time);
-  scene.time.max_steps = static_cast<long>(quantity(prm, "Time", "max steps", Dimension::dimensionless));
+  scene.time.max_steps =
+      static_cast<long>(quantity(prm, "Time", "max steps", Dimension::dimensionless));
   prm.leave_subsection();
 
   prm.enter_subsection("Rheology");
@@ -222,8 +228,8 @@ Scene parse_scene(ParameterHandler& prm) {
   prm.enter_subsection("Output");
   scene.output.directory = prm.get("directory");
   scene.output.snapshot_interval = quantity(prm, "Output", "snapshot interval", Dimension::time);
-  scene.output.stress_samples_per_period =
-      static_cast<int>(quantity(prm, "Output", "stress samples per period", Dimension::dimensionless));
+  scene.output.stress_samples_per_period = static_cast<int>(
+      quantity(prm, "Output", "stress samples per period", Dimension::dimensionless));
   scene.output.progress_interval = quantity(prm, "Output", "progress interval", Dimension::time);
   prm.leave_subsection();
 
@@ -236,13 +242,15 @@ Scene parse_scene(ParameterHandler& prm) {
   if (reynolds > 0 && scene.flow.shear_rate_amplitude <= 0)
     throw InputError("Flow/shear rate amplitude must be > 0 1/s");
   if (reynolds > 0)
-    scene.fluid.density = reynolds * scene.fluid.viscosity /
-                          (scene.flow.shear_rate_amplitude * scene.domain.height * scene.domain.height);
+    scene.fluid.density =
+        reynolds * scene.fluid.viscosity /
+        (scene.flow.shear_rate_amplitude * scene.domain.height * scene.domain.height);
   if (scene.magnetics.mason_number < 0)
     throw InputError("Magnetics/Mason number must be >= 0 (0 = use Magnetics/applied field)");
   if (scene.magnetics.mason_number > 0) {
     if (scene.particles.susceptibility.empty() || scene.particles.susceptibility[0] == 0)
-      throw InputError("Magnetics/Mason number needs cylinders with a non-zero Particles/susceptibility");
+      throw InputError(
+          "Magnetics/Mason number needs cylinders with a non-zero Particles/susceptibility");
     scene.magnetics.applied_field = scene.applied_field_for_mason(scene.magnetics.mason_number);
   }
   return scene;
@@ -294,8 +302,8 @@ DimensionlessNumbers Scene::dimensionless() const {
   numbers.particle_reynolds =
       fluid.density * gdot0 * particles.radius * particles.radius / fluid.viscosity;
   const double bhat = effective_polarization();
-  const double magnetic = magnetics.vacuum_permeability * bhat * bhat *
-                          magnetics.applied_field * magnetics.applied_field;
+  const double magnetic = magnetics.vacuum_permeability * bhat * bhat * magnetics.applied_field *
+                          magnetics.applied_field;
   const double inf = std::numeric_limits<double>::infinity();
   const bool field = magnetic > 0 && particles.count() > 0;
   numbers.mason = field ? gdot0 * fluid.viscosity / magnetic : inf;
@@ -331,8 +339,9 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Flow");
-  prm.declare_entry("mode", "saos", Selection("saos|steady|rest"),
-                    "saos: walls at -/+ U0 cos(omega t); steady: walls at -/+ U0; rest: walls fixed");
+  prm.declare_entry(
+      "mode", "saos", Selection("saos|steady|rest"),
+      "saos: walls at -/+ U0 cos(omega t); steady: walls at -/+ U0; rest: walls fixed");
   prm.declare_entry("shear rate amplitude", "0.8", Anything(),
                     "gdot0 = 2 U0 / H, the (amplitude of the) wall shear rate [1/s]");
   prm.declare_entry("angular frequency", "2 pi", Anything(),
@@ -350,9 +359,10 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Magnetics");
-  prm.declare_entry("solver", "none", Selection("fe|sph|none"),
-                    "fe: deal.II finite elements (default for magnetic cases); sph: the paper's SPH "
-                    "solver; none: no magnetic forces");
+  prm.declare_entry(
+      "solver", "none", Selection("fe|sph|none"),
+      "fe: deal.II finite elements (default for magnetic cases); sph: the paper's SPH "
+      "solver; none: no magnetic forces");
   prm.declare_entry("applied field", "0", Anything(), "Uniform applied field H0 along y [A/m]");
   prm.declare_entry("vacuum permeability", "4e-7 pi", Anything(), "mu0 [H/m]");
   prm.declare_entry("Mason number", "0", Anything(),
@@ -392,13 +402,15 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.enter_subsection("Time");
   prm.declare_entry("periods", "3", Anything(), "SAOS: number of oscillation periods simulated");
   prm.declare_entry("end strain", "5", Anything(), "Steady shear: simulated strain gdot0 t");
-  prm.declare_entry("end time", "0", Anything(), "End time [s]; overrides periods/end strain if > 0");
+  prm.declare_entry("end time", "0", Anything(),
+                    "End time [s]; overrides periods/end strain if > 0");
   prm.declare_entry("max steps", "0", Anything(), "Stop after this many steps; 0 = no limit");
   prm.leave_subsection();
 
   prm.enter_subsection("Rheology");
-  prm.declare_entry("analysis periods", "1", Anything(),
-                    "SAOS: harmonic analysis over the last K periods (K whole: exact orthogonality)");
+  prm.declare_entry(
+      "analysis periods", "1", Anything(),
+      "SAOS: harmonic analysis over the last K periods (K whole: exact orthogonality)");
   prm.declare_entry("steady window strain", "0.5", Anything(),
                     "Steady: sigma* is averaged over windows of this strain");
   prm.declare_entry("steady tolerance", "1e-3", Anything(),
@@ -485,7 +497,8 @@ void validate_scene(const Scene& scene) {
 
   const auto& s = scene.sph;
   require(s.particles_per_radius > 0, "SPH/particles per radius must be > 0");
-  require(s.particle_spacing >= 0, "SPH/particle spacing must be >= 0 m (0 = from particles per radius)");
+  require(s.particle_spacing >= 0,
+          "SPH/particle spacing must be >= 0 m (0 = from particles per radius)");
   require(s.smoothing_length_factor >= 1.0 && s.smoothing_length_factor <= 2.0,
           "SPH/smoothing length factor must lie in [1, 2]");
   require(s.density_variation > 0 && s.density_variation <= 0.1,
@@ -498,13 +511,15 @@ void validate_scene(const Scene& scene) {
   require(s.threads >= 0, "SPH/threads must be >= 0");
   const double dp = scene.particle_spacing();
   if (d.type == DomainType::channel) {
-    require(d.height / dp >= 8, "SPH/particle spacing: the channel needs at least 8 particles across "
-                                "its height (H/dp = " + std::to_string(d.height / dp) + ")");
-    const double support = (s.kernel == KernelKind::wendland_c2 ? 2.0 : 3.0) *
-                           s.smoothing_length_factor * dp;
-    require(d.length >= 3.0 * support,
-            "Domain/length must be at least three kernel supports (" + std::to_string(3 * support) +
-                " m) for the periodic neighbour search");
+    require(d.height / dp >= 8,
+            "SPH/particle spacing: the channel needs at least 8 particles across "
+            "its height (H/dp = " +
+                std::to_string(d.height / dp) + ")");
+    const double support =
+        (s.kernel == KernelKind::wendland_c2 ? 2.0 : 3.0) * s.smoothing_length_factor * dp;
+    require(d.length >= 3.0 * support, "Domain/length must be at least three kernel supports (" +
+                                           std::to_string(3 * support) +
+                                           " m) for the periodic neighbour search");
   }
 
   require(scene.time.periods > 0, "Time/periods must be > 0");

@@ -37,7 +37,7 @@ struct FluidSettings {
 
 struct FlowSettings {
   FlowMode mode = FlowMode::saos;
-  double shear_rate_amplitude = 0.8;        // gdot0 = 2 U0 / H [1/s]
+  double shear_rate_amplitude = 0.8;                       // gdot0 = 2 U0 / H [1/s]
   double angular_frequency = 2.0 * 3.14159265358979323846; // omega [rad/s]
   InitialVelocity initial_velocity = InitialVelocity::linear_shear;
 
@@ -46,23 +46,23 @@ struct FlowSettings {
 };
 
 struct ParticleSettings {
-  double radius = 0.00125;                  // a [m]
-  std::vector<double> susceptibility;       // chi per cylinder (one value broadcast)
+  double radius = 0.00125;                    // a [m]
+  std::vector<double> susceptibility;         // chi per cylinder (one value broadcast)
   std::vector<std::array<double, 2>> centers; // cylinder centres [m]
   std::size_t count() const { return centers.size(); }
 };
 
 struct MagneticSettings {
   MagneticSolverKind solver = MagneticSolverKind::none;
-  double applied_field = 0.0;                 // H0 [A/m], along y
+  double applied_field = 0.0;                                   // H0 [A/m], along y
   double vacuum_permeability = 4.0e-7 * 3.14159265358979323846; // mu0 [H/m]
-  double mason_number = 0.0;                  // if > 0, H0 is derived from it (eq. 8)
-  std::string wall_condition = "dirichlet";   // phi = 0 at y = 0, H0 H at y = H
+  double mason_number = 0.0;                // if > 0, H0 is derived from it (eq. 8)
+  std::string wall_condition = "dirichlet"; // phi = 0 at y = 0, H0 H at y = H
 };
 
 struct SPHSettings {
-  double particles_per_radius = 18.75; // a/dp, used when particle spacing = 0
-  double particle_spacing = 0.0;       // dp [m]; 0 = radius / particles per radius
+  double particles_per_radius = 18.75;  // a/dp, used when particle spacing = 0
+  double particle_spacing = 0.0;        // dp [m]; 0 = radius / particles per radius
   double smoothing_length_factor = 1.3; // h/dp
   KernelKind kernel = KernelKind::wendland_c2;
   double density_variation = 0.01;  // delta: speed of sound chosen so |drho/rho| ~ delta
@@ -72,27 +72,27 @@ struct SPHSettings {
   double viscous_time_step_factor = 0.125; // dt <= factor h^2 / nu
   ViscosityTreatment viscosity = ViscosityTreatment::explicit_;
   bool corrected_viscosity = true; // second-moment corrected Morris operator
-  int threads = 0; // 0 = all cores
+  int threads = 0;                 // 0 = all cores
 };
 
 struct TimeSettings {
-  double periods = 3.0;     // SAOS: simulated oscillation periods
-  double end_strain = 5.0;  // steady: simulated strain gdot0 t
-  double end_time = 0.0;    // [s]; overrides periods / end strain when > 0
-  long max_steps = 0;       // 0 = unlimited
+  double periods = 3.0;    // SAOS: simulated oscillation periods
+  double end_strain = 5.0; // steady: simulated strain gdot0 t
+  double end_time = 0.0;   // [s]; overrides periods / end strain when > 0
+  long max_steps = 0;      // 0 = unlimited
 };
 
 struct RheologySettings {
-  double analysis_periods = 1.0;  // SAOS: fit the last K periods
+  double analysis_periods = 1.0;     // SAOS: fit the last K periods
   double steady_window_strain = 0.5; // steady: sigma* averaged over this strain window
   double steady_tolerance = 1e-3;    // relative change of sigma* between windows
 };
 
 struct OutputSettings {
-  std::string directory;             // empty = output/<case name>
-  double snapshot_interval = 0.0;    // [s]; 0 = first and last state only
+  std::string directory;               // empty = output/<case name>
+  double snapshot_interval = 0.0;      // [s]; 0 = first and last state only
   int stress_samples_per_period = 400; // SAOS sampling of stress.csv
-  double progress_interval = 0.0;    // [s] wall time between progress lines; 0 = auto
+  double progress_interval = 0.0;      // [s] wall time between progress lines; 0 = auto
 };
 
 /// Dimensionless groups of the scene (section 2.3 of the paper).

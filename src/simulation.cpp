@@ -76,8 +76,9 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   RunResult result;
   std::ostream& log = std::cerr;
-  dealii::TimerOutput timer(log, options.print ? dealii::TimerOutput::summary : dealii::TimerOutput::never,
-                            dealii::TimerOutput::wall_times);
+  dealii::TimerOutput timer(
+      log, options.print ? dealii::TimerOutput::summary : dealii::TimerOutput::never,
+      dealii::TimerOutput::wall_times);
 
   ChannelFlow flow;
   {
@@ -99,14 +100,14 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   const DimensionlessNumbers numbers = scene.dimensionless();
   const std::string directory = output_directory(scene);
   if (options.print) {
-    log << "magchain run " << scene.name << ": " << mode_name(scene.flow.mode) << ", H = "
-        << scene.domain.height << " m, L = " << scene.domain.length << " m, dp = " << flow.spacing
-        << " m (H/dp = " << flow.lattice.cells_y << ")\n"
+    log << "magchain run " << scene.name << ": " << mode_name(scene.flow.mode)
+        << ", H = " << scene.domain.height << " m, L = " << scene.domain.length
+        << " m, dp = " << flow.spacing << " m (H/dp = " << flow.lattice.cells_y << ")\n"
         << "  Re = " << numbers.reynolds << ", Re_p = " << numbers.particle_reynolds
         << ", Mn = " << numbers.mason << ", gamma0 = " << numbers.strain_amplitude << "\n"
-        << "  particles: " << result.particles << " (" << result.fluid_particles << " fluid), c = "
-        << flow.speed_of_sound << " m/s, dt = " << dt << " s, steps = " << total_steps
-        << ", threads = " << omp_get_max_threads() << "\n";
+        << "  particles: " << result.particles << " (" << result.fluid_particles
+        << " fluid), c = " << flow.speed_of_sound << " m/s, dt = " << dt
+        << " s, steps = " << total_steps << ", threads = " << omp_get_max_threads() << "\n";
   }
 
   std::unique_ptr<ParticleSnapshotWriter> snapshots;
@@ -222,14 +223,17 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   for (std::size_t k = 0; k < sigma.size(); ++k)
     sigma[k] = 0.5 * (result.sigma_bottom[k] + result.sigma_top[k]);
   JsonObject summary;
-  summary.set("case", scene.name).set("source", scene.source_file).set("mode", mode_name(scene.flow.mode));
+  summary.set("case", scene.name)
+      .set("source", scene.source_file)
+      .set("mode", mode_name(scene.flow.mode));
   summary.set("status", result.completed ? std::string("completed") : "unstable");
   if (!result.completed)
     summary.set("failure", result.failure);
   summary.set("dimensionless", dimensionless_json(numbers));
   summary.set("particles", static_cast<long>(result.particles));
   summary.set("fluid_particles", static_cast<long>(result.fluid_particles));
-  summary.set("particle_spacing", flow.spacing).set("H_over_dp", static_cast<long>(flow.lattice.cells_y));
+  summary.set("particle_spacing", flow.spacing)
+      .set("H_over_dp", static_cast<long>(flow.lattice.cells_y));
   summary.set("speed_of_sound", flow.speed_of_sound).set("time_step", dt);
   summary.set("steps", result.steps).set("simulated_time", t_final);
   if (scene.flow.mode == FlowMode::saos) {
@@ -248,13 +252,16 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       summary.set("G_abs", r.modulus).set("G_abs_norm", r.modulus / eta_w);
       summary.set("psi_deg", r.phase_angle_deg);
       summary.set("G_storage", r.storage_modulus).set("G_loss", r.loss_modulus);
-      summary.set("eta_dynamic", r.dynamic_viscosity).set("eta_out_of_phase", r.out_of_phase_viscosity);
+      summary.set("eta_dynamic", r.dynamic_viscosity)
+          .set("eta_out_of_phase", r.out_of_phase_viscosity);
       JsonObject harmonics;
       harmonics.set("sigma1_sin", result.fit.sine[0]).set("sigma1_cos", result.fit.cosine[0]);
-      harmonics.set("third_ratio", r.third_harmonic_ratio).set("fifth_ratio", r.fifth_harmonic_ratio);
+      harmonics.set("third_ratio", r.third_harmonic_ratio)
+          .set("fifth_ratio", r.fifth_harmonic_ratio);
       harmonics.set("mean", result.fit.mean).set("residual_rms", result.fit.residual_rms);
       summary.set("harmonics", harmonics);
-      summary.set("lissajous", "stress.csv: strain vs sigma (elastic), strain_rate vs sigma (viscous)");
+      summary.set("lissajous",
+                  "stress.csv: strain vs sigma (elastic), strain_rate vs sigma (viscous)");
     } else {
       summary.set("G_abs", std::nan("")).set("psi_deg", std::nan(""));
       summary.set("note", "shorter than Rheology/analysis periods: no harmonic analysis");
@@ -268,7 +275,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   summary.set("wall_time_s", result.wall_time_s);
   summary.set("particle_steps_per_second",
-              result.wall_time_s > 0 ? result.particles * double(result.steps) / result.wall_time_s : 0.0);
+              result.wall_time_s > 0 ? result.particles * double(result.steps) / result.wall_time_s
+                                     : 0.0);
   if (options.write_files) {
     summary.write(directory + "/summary.json");
     if (options.print)
@@ -284,8 +292,8 @@ int run_simulation(const Scene& scene) {
     return 3;
   }
   if (scene.flow.mode == FlowMode::saos)
-    std::cerr << "|G*| = " << result.rheology.modulus << " Pa, Psi = " << result.rheology.phase_angle_deg
-              << " deg\n";
+    std::cerr << "|G*| = " << result.rheology.modulus
+              << " Pa, Psi = " << result.rheology.phase_angle_deg << " deg\n";
   return 0;
 }
 

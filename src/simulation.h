@@ -12,8 +12,8 @@
 namespace magchain {
 
 struct RunResult {
-  bool completed = false;     // reached the end time (or the steady state)
-  std::string failure;        // why it stopped early (instability), empty otherwise
+  bool completed = false; // reached the end time (or the steady state)
+  std::string failure;    // why it stopped early (instability), empty otherwise
   long steps = 0;
   std::size_t particles = 0;
   std::size_t fluid_particles = 0;
@@ -24,7 +24,7 @@ struct RunResult {
   // stress.csv columns
   std::vector<double> time, strain, strain_rate, sigma_bottom, sigma_top;
   // SAOS
-  OscillatoryRheology rheology;       // from the mean of bottom and top wall stresses
+  OscillatoryRheology rheology; // from the mean of bottom and top wall stresses
   HarmonicFit fit;
   // steady
   SteadyShearResult steady;
@@ -34,8 +34,8 @@ struct RunResult {
 };
 
 struct RunOptions {
-  bool write_files = true;    // summary.json, stress.csv, snapshots
-  bool print = true;          // header, progress and timing on stderr
+  bool write_files = true; // summary.json, stress.csv, snapshots
+  bool print = true;       // header, progress and timing on stderr
   /// Times at which profile_u(y) is also recorded (couette verification).
   std::vector<double> profile_times;
   std::vector<std::vector<double>>* profiles = nullptr; // one per profile time

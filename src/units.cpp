@@ -144,11 +144,10 @@ double parse_quantity(const std::string& raw_text, Dimension dimension,
 
   const auto found = unit_table().find(unit_text);
   const bool frequency_alias =
-      found != unit_table().end() &&
-      ((dimension == Dimension::angular_frequency &&
-        found->second.dimension == Dimension::strain_rate) ||
-       (dimension == Dimension::strain_rate &&
-        found->second.dimension == Dimension::angular_frequency));
+      found != unit_table().end() && ((dimension == Dimension::angular_frequency &&
+                                       found->second.dimension == Dimension::strain_rate) ||
+                                      (dimension == Dimension::strain_rate &&
+                                       found->second.dimension == Dimension::angular_frequency));
   if (found == unit_table().end() || (found->second.dimension != dimension && !frequency_alias)) {
     throw InputError(parameter + ": unit '" + trim(text.substr(pos)) +
                      "' does not fit this parameter (expected " + si_unit(dimension) + ")");

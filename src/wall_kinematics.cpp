@@ -7,7 +7,8 @@ namespace magchain {
 WallKinematics WallKinematics::from_scene(const Scene& scene) {
   WallKinematics k;
   k.mode = scene.flow.mode;
-  k.wall_speed = scene.flow.mode == FlowMode::rest ? 0.0 : scene.flow.wall_speed(scene.domain.height);
+  k.wall_speed =
+      scene.flow.mode == FlowMode::rest ? 0.0 : scene.flow.wall_speed(scene.domain.height);
   k.angular_frequency = scene.flow.angular_frequency;
   k.shear_rate = scene.flow.mode == FlowMode::rest ? 0.0 : scene.flow.shear_rate_amplitude;
   return k;
@@ -25,8 +26,7 @@ double WallKinematics::acceleration(double t) const {
 double WallKinematics::displacement(double t, double dt) const {
   if (mode != FlowMode::saos)
     return wall_speed * dt;
-  return wall_speed *
-         (std::sin(angular_frequency * (t + dt)) - std::sin(angular_frequency * t)) /
+  return wall_speed * (std::sin(angular_frequency * (t + dt)) - std::sin(angular_frequency * t)) /
          angular_frequency;
 }
 

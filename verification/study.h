@@ -9,7 +9,7 @@
 namespace magchain::verification {
 
 struct StudyOptions {
-  bool quick = false;              // the coarse variant that finishes in minutes
+  bool quick = false; // the coarse variant that finishes in minutes
   std::string results_directory = "verification/results";
 };
 

@@ -65,12 +65,13 @@ TEST(CommandLine, BadInputGivesOneLineNamingTheParameterAndExitCode2) {
 TEST(CommandLine, RunWritesSummaryStressAndSnapshots) {
   const auto directory = std::filesystem::temp_directory_path() / "magchain_cli_run";
   std::filesystem::remove_all(directory);
-  const Outcome outcome = run("run " + newtonian_case + coarse + " --set \"Time/periods=1\" --output " +
-                              directory.string());
+  const Outcome outcome = run("run " + newtonian_case + coarse +
+                              " --set \"Time/periods=1\" --output " + directory.string());
   ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
   const std::string summary = read_file(directory / "summary.json");
-  for (const char* key : {"\"G_abs\"", "\"psi_deg\"", "\"G_storage\"", "\"G_loss\"", "\"eta_dynamic\"",
-                          "\"harmonics\"", "\"wall_time_s\"", "\"steps\"", "\"particles\"", "\"Re\""})
+  for (const char* key :
+       {"\"G_abs\"", "\"psi_deg\"", "\"G_storage\"", "\"G_loss\"", "\"eta_dynamic\"",
+        "\"harmonics\"", "\"wall_time_s\"", "\"steps\"", "\"particles\"", "\"Re\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
   const std::string stress = read_file(directory / "stress.csv");
   EXPECT_EQ(stress.rfind("t,strain,strain_rate,sigma_bottom,sigma_top\n", 0), 0u);
@@ -84,8 +85,8 @@ TEST(CommandLine, UnstableRunStopsWithWhereAndWhenAndKeepsOutputs) {
   const auto directory = std::filesystem::temp_directory_path() / "magchain_cli_unstable";
   std::filesystem::remove_all(directory);
   const Outcome outcome =
-      run("run " + newtonian_case + coarse + " --set \"SPH/viscous time step factor=0.5\" --output " +
-          directory.string());
+      run("run " + newtonian_case + coarse +
+          " --set \"SPH/viscous time step factor=0.5\" --output " + directory.string());
   EXPECT_EQ(outcome.exit_code, 3) << outcome.output;
   EXPECT_NE(outcome.output.find("unstable at t = "), std::string::npos) << outcome.output;
   const std::string summary = read_file(directory / "summary.json");

@@ -13,7 +13,9 @@ using magchain::reference::NewtonianOscillatoryShear;
 
 namespace {
 constexpr double H = 0.025, gdot0 = 0.8, omega = 2 * M_PI, eta = 1e-3;
-double density_for(double reynolds) { return reynolds * eta / (gdot0 * H * H); }
+double density_for(double reynolds) {
+  return reynolds * eta / (gdot0 * H * H);
+}
 } // namespace
 
 TEST(NewtonianOscillatoryShear, SatisfiesMomentumEquationAndWallConditions) {
@@ -27,8 +29,9 @@ TEST(NewtonianOscillatoryShear, SatisfiesMomentumEquationAndWallConditions) {
         // rho du/dt = eta d2u/dy2 (A.1), by central differences.
         const double dt = 1e-5, dy = 1e-4 * H;
         const double dudt = (exact.velocity(y, t + dt) - exact.velocity(y, t - dt)) / (2 * dt);
-        const double d2udy2 = (exact.velocity(y + dy, t) - 2 * exact.velocity(y, t) +
-                               exact.velocity(y - dy, t)) / (dy * dy);
+        const double d2udy2 =
+            (exact.velocity(y + dy, t) - 2 * exact.velocity(y, t) + exact.velocity(y - dy, t)) /
+            (dy * dy);
         EXPECT_NEAR(rho * dudt, eta * d2udy2, 1e-4 * (eta * U0 / (H * H) + rho * U0 * omega));
       }
       // Wall stress is eta du/dy at y = 0 and equals |G*| gamma0 sin(w t + Psi).
@@ -36,7 +39,8 @@ TEST(NewtonianOscillatoryShear, SatisfiesMomentumEquationAndWallConditions) {
       const double dudy = (exact.velocity(dy, t) - exact.velocity(-dy, t)) / (2 * dy);
       EXPECT_NEAR(exact.wall_stress(t), eta * dudy, 1e-6 * eta * gdot0 * 3);
       EXPECT_NEAR(exact.wall_stress(t),
-                  exact.modulus() * exact.strain_amplitude() * std::sin(omega * t + exact.phase_angle()),
+                  exact.modulus() * exact.strain_amplitude() *
+                      std::sin(omega * t + exact.phase_angle()),
                   1e-12 * exact.modulus());
     }
   }
@@ -56,7 +60,8 @@ TEST(CouetteStartup, StartsAtRestAndApproachesLinearProfile) {
   const double U = 0.01, nu = 1e-3;
   for (double y : {0.1 * H, 0.3 * H, 0.7 * H})
     EXPECT_NEAR(magchain::reference::couette_startup_velocity(y, 0.0, H, U, nu), 0.0, 2e-3 * U);
-  EXPECT_NEAR(magchain::reference::couette_startup_velocity(0.25 * H, 100.0, H, U, nu), -0.5 * U, 1e-12);
+  EXPECT_NEAR(magchain::reference::couette_startup_velocity(0.25 * H, 100.0, H, U, nu), -0.5 * U,
+              1e-12);
   // Antisymmetric about mid-channel.
   EXPECT_NEAR(magchain::reference::couette_startup_velocity(0.2 * H, 0.05, H, U, nu),
               -magchain::reference::couette_startup_velocity(0.8 * H, 0.05, H, U, nu), 1e-12);
@@ -86,9 +91,9 @@ TEST(HarmonicFit, RecoversModulusPhaseAndHarmonics) {
 namespace {
 magchain::RunResult coarse_saos(double reynolds, int cells_across, const std::string& extra = "") {
   const double dp = H / cells_across;
-  std::vector<std::string> set = {
-      "Fluid/Reynolds number=" + std::to_string(reynolds), "SPH/particle spacing=" + std::to_string(dp),
-      "Domain/length=" + std::to_string(10 * dp), "Time/periods=3"};
+  std::vector<std::string> set = {"Fluid/Reynolds number=" + std::to_string(reynolds),
+                                  "SPH/particle spacing=" + std::to_string(dp),
+                                  "Domain/length=" + std::to_string(10 * dp), "Time/periods=3"};
   if (!extra.empty())
     set.push_back(extra);
   const magchain::Scene scene =
@@ -107,7 +112,8 @@ TEST(NewtonianSAOS, CoarseSPHMatchesExactSolution) {
     ASSERT_TRUE(result.completed) << result.failure;
     const NewtonianOscillatoryShear exact(density_for(re), eta, H, 0.5 * gdot0 * H, omega);
     EXPECT_NEAR(result.rheology.modulus / exact.modulus(), 1.0, 0.01) << "Re = " << re;
-    EXPECT_NEAR(result.rheology.phase_angle_deg, exact.phase_angle() * 180 / M_PI, 1.0) << "Re = " << re;
+    EXPECT_NEAR(result.rheology.phase_angle_deg, exact.phase_angle() * 180 / M_PI, 1.0)
+        << "Re = " << re;
     EXPECT_LT(result.rheology.third_harmonic_ratio, 1e-3); // a Newtonian fluid responds linearly
   }
 }

@@ -56,8 +56,10 @@ TEST(Scene, BadInputNamesTheParameter) {
   EXPECT_NE(error_of("", {"Fluid/viscosity=-1"}).find("Fluid/viscosity"), std::string::npos);
   EXPECT_NE(error_of("", {"Fluid/density=0"}).find("Fluid/density"), std::string::npos);
   EXPECT_NE(error_of("", {"Fluid/viscosty=1"}).find("Fluid/viscosty"), std::string::npos);
-  EXPECT_NE(error_of("subsection Fluid\n set viscosty = 1\nend\n").find("viscosty"), std::string::npos);
-  EXPECT_NE(error_of("", {"SPH/particle spacing=-1"}).find("SPH/particle spacing"), std::string::npos);
+  EXPECT_NE(error_of("subsection Fluid\n set viscosty = 1\nend\n").find("viscosty"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"SPH/particle spacing=-1"}).find("SPH/particle spacing"),
+            std::string::npos);
   EXPECT_NE(error_of("", {"Flow/angular frequency=0"}).find("Flow/angular frequency"),
             std::string::npos);
   EXPECT_NE(error_of("", {"Particles/centers=0.005,0.0125", "Particles/susceptibility=-1"})

@@ -8,8 +8,7 @@
 using namespace magchain::sph;
 
 namespace {
-template <typename Kernel>
-double radial_integral(const Kernel& kernel, int power, bool gradient) {
+template <typename Kernel> double radial_integral(const Kernel& kernel, int power, bool gradient) {
   // 2 pi int_0^support f(r) r^(power+1) dr by Simpson's rule.
   const int n = 20000;
   const double b = kernel.support, dr = b / n;
@@ -67,7 +66,7 @@ TEST(KernelLattice, WendlandPartitionOfUnityOnSquareLattice) {
       }
     }
   EXPECT_NEAR(sum_w, 1.0, 0.02);
-  EXPECT_NEAR(grad_x, 0.0, 1e-14);  // symmetry
+  EXPECT_NEAR(grad_x, 0.0, 1e-14);    // symmetry
   EXPECT_NEAR(moment_xx, -1.0, 0.03); // 0.974: why the viscous operator is corrected
   EXPECT_NEAR(moment_xy, 0.0, 1e-14);
 }

@@ -110,7 +110,8 @@ TEST(WallBoundary, NoSlipVelocityMirrorsTheFluid) {
       continue;
     EXPECT_NEAR(p.viscous_vx[i], 2 * 0.05 - 0.3, 1e-12);
     EXPECT_NEAR(p.viscous_vy[i], 0.1, 1e-12);
-    EXPECT_NEAR(p.velocity_x[i], 0.05, 1e-15); // the continuity equation sees the wall's own velocity
+    EXPECT_NEAR(p.velocity_x[i], 0.05,
+                1e-15); // the continuity equation sees the wall's own velocity
   }
 }
 
@@ -178,7 +179,8 @@ TEST(Momentum, FluidAtRestStaysAtRestUnderGravity) {
   for (int step = 0; step < steps; ++step) {
     ASSERT_TRUE(solver.evaluate(motions).ok);
     if (step >= steps - averaged)
-      weight_carried -= (solver.body_loads()[0].force_y + solver.body_loads()[1].force_y) / averaged;
+      weight_carried -=
+          (solver.body_loads()[0].force_y + solver.body_loads()[1].force_y) / averaged;
     ASSERT_TRUE(solver.advance(dt, displacements, motions).ok);
   }
   const double weight = 1000 * g * box.length * box.height;

@@ -47,8 +47,16 @@ void fluid_step(benchmark::State& state, double particles_per_radius) {
 } // namespace
 
 BENCHMARK_CAPTURE(fluid_step, 70k_paper_resolution, 18.75)
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 BENCHMARK_CAPTURE(fluid_step, 17k_half_resolution, 9.375)
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 
 BENCHMARK_MAIN();

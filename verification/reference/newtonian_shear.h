@@ -17,8 +17,8 @@ public:
   /// Wall shear stress tau = eta0 du/dy at y = 0 (eq. A.5).
   double wall_stress(double t) const;
   /// sigma = |G*| gamma0 sin(omega t + Psi) with gamma0 = gdot0/omega (eq. 10).
-  double modulus() const;        // |G*| [Pa]
-  double phase_angle() const;    // Psi [rad]
+  double modulus() const;     // |G*| [Pa]
+  double phase_angle() const; // Psi [rad]
   double strain_amplitude() const { return 2.0 * wall_speed_ / height_ / omega_; }
 
 private:

@@ -15,8 +15,8 @@ namespace magchain::verification {
 namespace {
 
 int run_couette(const StudyOptions& options) {
-  const std::vector<int> resolutions = options.quick ? std::vector<int>{20, 40}
-                                                     : std::vector<int>{25, 50, 100};
+  const std::vector<int> resolutions =
+      options.quick ? std::vector<int>{20, 40} : std::vector<int>{25, 50, 100};
   const double H = 0.025, gdot0 = 0.8, U = 0.5 * gdot0 * H, eta = 1e-3;
   const double reynolds = 0.5; // rho = 1 kg/m^3, nu = 1e-3 m^2/s
   const double nu = gdot0 * H * H / reynolds;
@@ -39,8 +39,8 @@ int run_couette(const StudyOptions& options) {
                               "SPH/particle spacing=" + ResultsTable::number(dp, 12),
                               "Domain/length=" + ResultsTable::number(10 * dp, 12),
                               "Time/end time=" + ResultsTable::number(1.6 * viscous_time, 12),
-                              "Rheology/steady window strain=0.2",
-                              "Rheology/steady tolerance=1e-9", "SPH/threads=1"});
+                              "Rheology/steady window strain=0.2", "Rheology/steady tolerance=1e-9",
+                              "SPH/threads=1"});
     RunOptions run_options;
     run_options.write_files = false;
     run_options.print = false;
@@ -64,8 +64,9 @@ int run_couette(const StudyOptions& options) {
         sum2 += e * e;
       }
       const std::string tf = ResultsTable::number(t / viscous_time, 4);
-      rows[k].push_back({std::to_string(n), tf, "max_error_over_U", ResultsTable::number(max_error, 4),
-                         "0", ResultsTable::number(max_error, 4),
+      rows[k].push_back({std::to_string(n), tf, "max_error_over_U",
+                         ResultsTable::number(max_error, 4), "0",
+                         ResultsTable::number(max_error, 4),
                          ResultsTable::number(result.wall_time_s, 3), options.quick ? "1" : "0"});
       rows[k].push_back({std::to_string(n), tf, "rms_error_over_U",
                          ResultsTable::number(std::sqrt(sum2 / result.profile_y.size()), 4), "0",
@@ -77,8 +78,8 @@ int run_couette(const StudyOptions& options) {
                        ResultsTable::number(result.steady.sigma_star, 6), "1",
                        ResultsTable::number(result.steady.sigma_star - 1, 3),
                        ResultsTable::number(result.wall_time_s, 3), options.quick ? "1" : "0"});
-    std::cerr << "couette: H/dp = " << n << " done in " << result.wall_time_s << " s, sigma* = "
-              << result.steady.sigma_star << "\n";
+    std::cerr << "couette: H/dp = " << n << " done in " << result.wall_time_s
+              << " s, sigma* = " << result.steady.sigma_star << "\n";
   });
   for (const auto& block : rows)
     for (const auto& row : block)

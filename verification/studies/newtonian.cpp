@@ -35,13 +35,15 @@ int run_newtonian(const StudyOptions& options) {
   const std::string source = "cases/newtonian_saos.prm";
   const double H = 0.025, gdot0 = 0.8, omega = 2 * M_PI, eta = 1e-3;
 
-  ResultsTable table("newtonian", {"re", "H_over_dp", "particles", "steps", "G_abs_norm",
-                                   "G_abs_norm_exact", "G_rel_error", "psi_deg", "psi_exact_deg",
-                                   "psi_error_deg", "third_harmonic_ratio", "wall_time_s", "quick"});
+  ResultsTable table("newtonian",
+                     {"re", "H_over_dp", "particles", "steps", "G_abs_norm", "G_abs_norm_exact",
+                      "G_rel_error", "psi_deg", "psi_exact_deg", "psi_error_deg",
+                      "third_harmonic_ratio", "wall_time_s", "quick"});
   std::vector<std::vector<std::string>> rows(cases.size());
   std::vector<bool> done(cases.size(), false);
   int failures = 0;
-  const std::string command = std::string("./magchain verify newtonian") + (options.quick ? " --quick" : "");
+  const std::string command =
+      std::string("./magchain verify newtonian") + (options.quick ? " --quick" : "");
   const std::string notes =
       "SPH: Wendland C2, h = 1.3 dp, corrected Morris viscosity, Adami walls, linear EOS with "
       "c from Morris et al. (1997), explicit viscous step dt <= 0.125 h^2/nu, start from the "
@@ -58,11 +60,11 @@ int run_newtonian(const StudyOptions& options) {
     length.precision(12);
     spacing << dp;
     length << 10 * dp;
-    Scene scene = read_scene(source, {"Fluid/Reynolds number=" + ResultsTable::number(c.reynolds, 12),
-                                      "SPH/particle spacing=" + spacing.str(),
-                                      "Domain/length=" + length.str(),
-                                      "Time/periods=" + ResultsTable::number(periods),
-                                      "Rheology/analysis periods=1", "SPH/threads=1"});
+    Scene scene = read_scene(
+        source, {"Fluid/Reynolds number=" + ResultsTable::number(c.reynolds, 12),
+                 "SPH/particle spacing=" + spacing.str(), "Domain/length=" + length.str(),
+                 "Time/periods=" + ResultsTable::number(periods), "Rheology/analysis periods=1",
+                 "SPH/threads=1"});
     RunOptions run_options;
     run_options.write_files = false;
     run_options.print = false;
@@ -78,26 +80,31 @@ int run_newtonian(const StudyOptions& options) {
       std::cerr << "newtonian: Re = " << c.reynolds << ", H/dp = " << c.cells_across
                 << " failed: " << result.failure << "\n";
     }
-    rows[k] = {ResultsTable::number(c.reynolds), std::to_string(c.cells_across),
-               std::to_string(result.particles), std::to_string(result.steps),
-               ResultsTable::number(g_norm, 7), ResultsTable::number(g_exact, 7),
+    rows[k] = {ResultsTable::number(c.reynolds),
+               std::to_string(c.cells_across),
+               std::to_string(result.particles),
+               std::to_string(result.steps),
+               ResultsTable::number(g_norm, 7),
+               ResultsTable::number(g_exact, 7),
                ResultsTable::number(g_norm / g_exact - 1, 3),
                ResultsTable::number(result.rheology.phase_angle_deg, 7),
                ResultsTable::number(psi_exact, 7),
                ResultsTable::number(result.rheology.phase_angle_deg - psi_exact, 3),
                ResultsTable::number(result.rheology.third_harmonic_ratio, 2),
-               ResultsTable::number(result.wall_time_s, 3), options.quick ? "1" : "0"};
+               ResultsTable::number(result.wall_time_s, 3),
+               options.quick ? "1" : "0"};
     done[k] = true;
     std::cerr << "newtonian: Re = " << c.reynolds << ", H/dp = " << c.cells_across
-              << ": |G*|/(eta w) = " << g_norm << " (exact " << g_exact << "), Psi = "
-              << result.rheology.phase_angle_deg << " (exact " << psi_exact << "), "
+              << ": |G*|/(eta w) = " << g_norm << " (exact " << g_exact
+              << "), Psi = " << result.rheology.phase_angle_deg << " (exact " << psi_exact << "), "
               << result.wall_time_s << " s\n";
     // Keep what is finished on disk.
     ResultsTable partial = table;
     for (std::size_t r = 0; r < rows.size(); ++r)
       if (done[r])
         partial.add_row(rows[r]);
-    partial.write(options.results_directory, "Newtonian fluid under oscillatory shear", command, notes);
+    partial.write(options.results_directory, "Newtonian fluid under oscillatory shear", command,
+                  notes);
   });
   for (const auto& row : rows)
     table.add_row(row);
@@ -106,9 +113,10 @@ int run_newtonian(const StudyOptions& options) {
   return failures == 0 ? 0 : 1;
 }
 
-const StudyRegistration registration(
-    "newtonian", "Newtonian SAOS at Re = 5e-4 .. 5 and three resolutions against Appendix A",
-    run_newtonian);
+const StudyRegistration
+    registration("newtonian",
+                 "Newtonian SAOS at Re = 5e-4 .. 5 and three resolutions against Appendix A",
+                 run_newtonian);
 
 } // namespace
 } // namespace magchain::verification
