@@ -63,7 +63,7 @@ double quantity(ParameterHandler& prm, const std::string& section, const std::st
   return parse_quantity(prm.get(name), dimension, section + "/" + name);
 }
 
-std::vector<std::array<double, 2>> parse_centers(const std::string& text, double to_si) {
+std::vector<std::array<double, 2>> parse_centers(const std::string& text) {
   std::vector<std::array<double, 2>> centers;
   std::stringstream list(text);
   std::string item;
@@ -76,7 +76,7 @@ std::vector<std::array<double, 2>> parse_centers(const std::string& text, double
       throw InputError("Particles/centers: '" + item + "' is not a pair 'x, y'");
     const double x = parse_quantity(item.substr(0, comma), Dimension::length, "Particles/centers");
     const double y = parse_quantity(item.substr(comma + 1), Dimension::length, "Particles/centers");
-    centers.push_back({x * to_si, y * to_si});
+    centers.push_back(std::array<double, 2>{{x, y}});
   }
   return centers;
 }
@@ -162,7 +162,7 @@ Scene parse_scene(ParameterHandler& prm) {
 
   prm.enter_subsection("Particles");
   scene.particles.radius = quantity(prm, "Particles", "radius", Dimension::length);
-  scene.particles.centers = parse_centers(prm.get("centers"), 1.0);
+  scene.particles.centers = parse_centers(prm.get("centers"));
   scene.particles.susceptibility =
       parse_list(prm.get("susceptibility"), "Particles/susceptibility");
   if (scene.particles.susceptibility.size() == 1 && scene.particles.count() > 1)
