@@ -52,7 +52,7 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
       const std::uint32_t jend = cells.span_end(spans[k]);
       // Branch-free pair loop over a contiguous span: particles beyond the support get
       // f = 0, and j = i adds nothing (dx = dy = r = 0), so the loop vectorises.
-#pragma omp simd reduction(+ : ax, ay, div, moment_sum)
+#pragma omp simd simdlen(4) reduction(+ : ax, ay, div, moment_sum)
       for (std::uint32_t j = cells.span_begin(spans[k]); j < jend; ++j) {
         const double dx = xs - x[j];
         const double dy = yi - y[j];
