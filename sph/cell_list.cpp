@@ -21,6 +21,8 @@ void CellList::setup(double length, double y_min, double y_max, double support) 
   cursor_.assign(cell_count(), 0);
   spans_.assign(max_spans * cell_count(), NeighbourSpan{0, 0, 0.0});
   span_count_.assign(cell_count(), 0);
+  forward_spans_.assign(max_spans * cell_count(), NeighbourSpan{0, 0, 0.0});
+  forward_span_count_.assign(cell_count(), 0);
   const long reach = subdivisions;
   auto cell_index = [this](long cx, long cy) {
     return static_cast<std::uint32_t>(cy * cells_x_ + cx);
@@ -46,6 +48,31 @@ void CellList::setup(double length, double y_min, double y_max, double support) 
         }
       }
       span_count_[cell] = static_cast<std::uint8_t>(count);
+
+      // Forward half: own row cx..cx+reach, then rows cy+1..cy+reach in full.
+      NeighbourSpan* forward = &forward_spans_[max_spans * cell];
+      int forward_count = 0;
+      if (cx + reach >= cells_x_) {
+        forward[forward_count++] = {cell_index(cx, cy), cell_index(cells_x_ - 1, cy), 0.0};
+        forward[forward_count++] = {cell_index(0, cy), cell_index(cx + reach - cells_x_, cy),
+                                    length};
+      } else {
+        forward[forward_count++] = {cell_index(cx, cy), cell_index(cx + reach, cy), 0.0};
+      }
+      for (long row = cy + 1; row <= cy + reach && row < cells_y_; ++row) {
+        const long first = cx - reach, last = cx + reach;
+        if (first < 0) {
+          forward[forward_count++] = {cell_index(0, row), cell_index(last, row), 0.0};
+          forward[forward_count++] = {cell_index(first + cells_x_, row),
+                                      cell_index(cells_x_ - 1, row), -length};
+        } else if (last >= cells_x_) {
+          forward[forward_count++] = {cell_index(first, row), cell_index(cells_x_ - 1, row), 0.0};
+          forward[forward_count++] = {cell_index(0, row), cell_index(last - cells_x_, row), length};
+        } else {
+          forward[forward_count++] = {cell_index(first, row), cell_index(last, row), 0.0};
+        }
+      }
+      forward_span_count_[cell] = static_cast<std::uint8_t>(forward_count);
     }
   }
 }

@@ -47,6 +47,17 @@ public:
     return &spans_[max_spans * cell];
   }
   int neighbour_span_count(std::uint32_t cell) const { return span_count_[cell]; }
+  /// The "forward" half of the neighbourhood: the own row from this cell rightwards and
+  /// the rows above, so that each pair of cells is visited once (symmetric pair updates).
+  /// The first span starts with the cell itself (take j > i there).
+  const NeighbourSpan* forward_spans(std::uint32_t cell) const {
+    return &forward_spans_[max_spans * cell];
+  }
+  int forward_span_count(std::uint32_t cell) const { return forward_span_count_[cell]; }
+  long cells_x() const { return cells_x_; }
+  long cells_y() const { return cells_y_; }
+  /// First particle of cell row `row` (rows are contiguous in the sorted order).
+  std::uint32_t row_begin(long row) const { return cell_start_[row * cells_x_]; }
   /// Particle range [begin, end) of a span.
   std::uint32_t span_begin(const NeighbourSpan& s) const { return cell_start_[s.first_cell]; }
   std::uint32_t span_end(const NeighbourSpan& s) const { return cell_start_[s.last_cell + 1]; }
@@ -82,6 +93,8 @@ private:
   std::vector<std::uint32_t> cursor_;        // scratch
   std::vector<NeighbourSpan> spans_;         // max_spans per cell
   std::vector<std::uint8_t> span_count_;     // spans used per cell
+  std::vector<NeighbourSpan> forward_spans_; // max_spans per cell
+  std::vector<std::uint8_t> forward_span_count_;
 };
 
 } // namespace magchain::sph

@@ -3,6 +3,7 @@
 
 #include "kernel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <omp.h>
 
@@ -162,12 +163,171 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
   }
 }
 
+template <typename Kernel>
+FluidRateSummary
+compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
+                              const ViscousModel& viscous, double body_force_x, double body_force_y,
+                              const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
+                              std::vector<BodyLoad>& scratch) {
+  const std::size_t n = p.size();
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict volume = p.current_volume.data();
+  const double* __restrict pressure = p.pressure.data();
+  const double* __restrict ux = p.velocity_x.data();
+  const double* __restrict uy = p.velocity_y.data();
+  const double* __restrict wx = p.viscous_vx.data();
+  const double* __restrict wy = p.viscous_vy.data();
+  const double* __restrict kappa = p.inverse_viscous_moment.data(); // 0 for boundary particles
+  const std::uint8_t* __restrict kind = p.kind.data();
+  double* __restrict force_x = p.force_x.data();
+  double* __restrict force_y = p.force_y.data();
+  double* __restrict continuity = p.continuity_sum.data();
+  double* __restrict moment = p.moment_sum.data();
+  const bool corrected = viscous.corrected;
+  const double two_eta = 2.0 * viscous.viscosity;
+  const double regularisation = 0.01 * viscous.smoothing_length * viscous.smoothing_length;
+  const double support_squared = kernel.support_squared;
+  const bool parallel = n >= parallel_threshold;
+
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t i = 0; i < n; ++i)
+    force_x[i] = force_y[i] = continuity[i] = moment[i] = 0.0;
+
+  // Pairs of cells in rows cy..cy+reach are touched from row cy: strips of `reach`
+  // rows, even strips first, then odd ones, never write to the same particle at once.
+  const long reach = CellList::subdivisions;
+  const long strips = (cells.cells_y() + reach - 1) / reach;
+  for (int colour = 0; colour < 2; ++colour) {
+#pragma omp parallel for schedule(dynamic, 1) if (parallel)
+    for (long strip = colour; strip < strips; strip += 2) {
+      const long row_end = std::min(cells.cells_y(), (strip + 1) * reach);
+      const std::uint32_t i_begin = cells.row_begin(strip * reach);
+      const std::uint32_t i_end = cells.row_begin(row_end);
+      for (std::uint32_t i = i_begin; i < i_end; ++i) {
+        const double xi = x[i], yi = y[i];
+        const double p_i = pressure[i], v_i = volume[i];
+        const double ux_i = ux[i], uy_i = uy[i];
+        const double wx_i = wx[i], wy_i = wy[i];
+        const double kappa_i = kappa[i];
+        const double fluid_i = kind[i] == 0 ? 1.0 : 0.0;
+        double fx_i = 0, fy_i = 0, continuity_i = 0, moment_i = 0;
+        const std::uint32_t cell = cells.cell_of_particle(i);
+        const CellList::NeighbourSpan* spans = cells.forward_spans(cell);
+        for (int k = 0; k < cells.forward_span_count(cell); ++k) {
+          const double xs = xi - spans[k].shift_x;
+          const std::uint32_t j_begin = k == 0 ? i + 1 : cells.span_begin(spans[k]);
+          const std::uint32_t j_end = cells.span_end(spans[k]);
+#pragma omp simd simdlen(4) reduction(+ : fx_i, fy_i, continuity_i, moment_i)
+          for (std::uint32_t j = j_begin; j < j_end; ++j) {
+            const double dx = xs - x[j];
+            const double dy = yi - y[j];
+            const double r2 = dx * dx + dy * dy;
+            const double fluid_j = kind[j] == 0 ? 1.0 : 0.0;
+            // Boundary-boundary pairs do not interact.
+            const bool interacting = r2 < support_squared && fluid_i + fluid_j > 0.0;
+            const double f = interacting ? kernel.gradient_factor_branchless(std::sqrt(r2)) : 0.0;
+            const double v_j = volume[j];
+            // continuity: (v_i - v_j) . grad_i W_ij, weighted by V_j for i and V_i for j
+            const double velocity_divergence = ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f;
+            continuity_i += v_j * velocity_divergence;
+            continuity[j] += v_i * velocity_divergence;
+            const double g = r2 * f / (r2 + regularisation); // r.grad W / (r^2 + 0.01 h^2)
+            moment_i += v_j * r2 * g;
+            moment[j] += v_i * r2 * g;
+            // Viscous correction: mean of 1/K over fluid-fluid pairs, the fluid particle's
+            // 1/K towards a boundary particle (whose kappa is 0).
+            const double kappa_sum = kappa_i + kappa[j];
+            const double correction =
+                corrected ? (fluid_i * fluid_j > 0.0 ? 0.5 * kappa_sum : kappa_sum) : 1.0;
+            // Pair force on i (and minus it on j): V_i V_j [-(p_i + p_j) grad W + 2 eta G c v~_ij]
+            const double pressure_term = -(p_i + pressure[j]) * f;
+            const double viscous_term = two_eta * g * correction;
+            const double pair = v_i * v_j;
+            const double pair_fx = pair * (pressure_term * dx + viscous_term * (wx_i - wx[j]));
+            const double pair_fy = pair * (pressure_term * dy + viscous_term * (wy_i - wy[j]));
+            fx_i += pair_fx;
+            fy_i += pair_fy;
+            force_x[j] -= pair_fx;
+            force_y[j] -= pair_fy;
+          }
+        }
+        force_x[i] += fx_i;
+        force_y[i] += fy_i;
+        continuity[i] += continuity_i;
+        moment[i] += moment_i;
+      }
+    }
+  }
+
+  // Rates of the fluid particles and loads of the bodies.
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  const std::size_t bodies = loads.size();
+  scratch.assign(bodies * threads, BodyLoad{});
+  const double length = cells.length();
+  double max_a2 = 0, max_v2 = 0;
+#pragma omp parallel if (parallel) reduction(max : max_a2, max_v2)
+  {
+    BodyLoad* mine = &scratch[bodies * omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.is_fluid(i)) {
+        const double ax = force_x[i] / p.mass[i] + body_force_x;
+        const double ay = force_y[i] / p.mass[i] + body_force_y;
+        p.ax[i] = ax;
+        p.ay[i] = ay;
+        p.drho_dt[i] = p.density[i] * continuity[i];
+        // 1/K_i with K_i = -moment_sum/2 (a particle without neighbours keeps K = 1)
+        p.inverse_viscous_moment_next[i] = moment[i] < 0.0 ? -2.0 / moment[i] : 1.0;
+        const double a2 = ax * ax + ay * ay, v2 = ux[i] * ux[i] + uy[i] * uy[i];
+        max_a2 = a2 > max_a2 ? a2 : max_a2;
+        max_v2 = v2 > max_v2 ? v2 : max_v2;
+      } else {
+        p.ax[i] = p.ay[i] = p.drho_dt[i] = 0.0;
+        p.inverse_viscous_moment_next[i] = 0.0;
+        const RigidMotion& m = motions[p.body[i]];
+        double rx = x[i] - m.centre_x;
+        rx -= length * std::round(rx / length);
+        const double ry = y[i] - m.centre_y;
+        BodyLoad& load = mine[p.body[i]];
+        load.force_x += force_x[i];
+        load.force_y += force_y[i];
+        load.torque += rx * force_y[i] - ry * force_x[i];
+      }
+    }
+  }
+  for (std::size_t b = 0; b < bodies; ++b) {
+    loads[b] = BodyLoad{};
+    for (int t = 0; t < threads; ++t) {
+      loads[b].force_x += scratch[bodies * t + b].force_x;
+      loads[b].force_y += scratch[bodies * t + b].force_y;
+      loads[b].torque += scratch[bodies * t + b].torque;
+    }
+  }
+  FluidRateSummary summary;
+  summary.max_acceleration = std::sqrt(max_a2);
+  summary.max_speed = std::sqrt(max_v2);
+  if (!std::isfinite(max_a2) || !std::isfinite(max_v2)) {
+    summary.finite = false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.is_fluid(i) &&
+          (!std::isfinite(p.ax[i]) || !std::isfinite(p.ay[i]) || !std::isfinite(p.drho_dt[i]))) {
+        summary.first_bad = i;
+        break;
+      }
+  }
+  return summary;
+}
+
 #define MAGCHAIN_INSTANTIATE(K)                                                                    \
   template FluidRateSummary compute_fluid_rates<K>(ParticleArrays&, const CellList&, const K&,     \
                                                    const ViscousModel&, double, double);           \
   template void compute_boundary_loads<K>(const ParticleArrays&, const CellList&, const K&,        \
                                           const ViscousModel&, const std::vector<RigidMotion>&,    \
-                                          std::vector<BodyLoad>&, std::vector<BodyLoad>&);
+                                          std::vector<BodyLoad>&, std::vector<BodyLoad>&);         \
+  template FluidRateSummary compute_fluid_rates_symmetric<K>(                                      \
+      ParticleArrays&, const CellList&, const K&, const ViscousModel&, double, double,             \
+      const std::vector<RigidMotion>&, std::vector<BodyLoad>&, std::vector<BodyLoad>&);
 MAGCHAIN_INSTANTIATE(WendlandC2)
 MAGCHAIN_INSTANTIATE(QuinticSpline)
 #undef MAGCHAIN_INSTANTIATE

@@ -46,6 +46,20 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& particles, const CellList& 
                                      const Kernel& kernel, const ViscousModel& viscous,
                                      double body_force_x, double body_force_y);
 
+/// The same rates and the same body loads as compute_fluid_rates() followed by
+/// compute_boundary_loads(), with every pair evaluated once and applied to both
+/// particles (the cell list's forward half-neighbourhood; threads work on strips of
+/// cell rows far enough apart that their writes never meet). The loads are the sums of
+/// the pair forces on each body's particles. This is the one the solver uses; the
+/// gather form above is its independent cross-check in the tests.
+template <typename Kernel>
+FluidRateSummary compute_fluid_rates_symmetric(ParticleArrays& particles, const CellList& cells,
+                                               const Kernel& kernel, const ViscousModel& viscous,
+                                               double body_force_x, double body_force_y,
+                                               const std::vector<RigidMotion>& motions,
+                                               std::vector<BodyLoad>& loads,
+                                               std::vector<BodyLoad>& per_thread_scratch);
+
 /// Load of the fluid on each body (force and torque about its centre), the exact
 /// reaction of the boundary terms of compute_fluid_rates(). `loads` has one entry per body.
 template <typename Kernel>

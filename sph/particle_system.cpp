@@ -6,9 +6,28 @@
 namespace magchain::sph {
 
 void ParticleArrays::resize(std::size_t n) {
-  for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &volume, &density, &velocity_x, &velocity_y,
-                  &pressure, &viscous_vx, &viscous_vy, &ax, &ay, &drho_dt,
-                  &inverse_viscous_moment_next, &current_volume})
+  for (auto* a : {&x,
+                  &y,
+                  &vx,
+                  &vy,
+                  &rho,
+                  &mass,
+                  &volume,
+                  &density,
+                  &velocity_x,
+                  &velocity_y,
+                  &pressure,
+                  &viscous_vx,
+                  &viscous_vy,
+                  &ax,
+                  &ay,
+                  &drho_dt,
+                  &inverse_viscous_moment_next,
+                  &current_volume,
+                  &force_x,
+                  &force_y,
+                  &continuity_sum,
+                  &moment_sum})
     a->resize(n, 0.0);
   inverse_viscous_moment.resize(n, 1.0);
   kind.resize(n, 0);
@@ -32,6 +51,8 @@ void ParticleArrays::push_back(double px, double py, double pvx, double pvy, dou
   inverse_viscous_moment.push_back(1.0);
   inverse_viscous_moment_next.push_back(1.0);
   current_volume.push_back(pvolume);
+  for (auto* a : {&force_x, &force_y, &continuity_sum, &moment_sum})
+    a->push_back(0.0);
   for (auto* a : {&density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy, &ax, &ay,
                   &drho_dt})
     a->push_back(0.0);

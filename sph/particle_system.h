@@ -30,6 +30,10 @@ struct ParticleArrays {
   std::vector<double> ax, ay, drho_dt;
   std::vector<double> inverse_viscous_moment_next; // 1/K_i at the current positions, used next step
   std::vector<double> current_volume;              // V = m / rho at t_n (boundary: dp^2)
+  // Pair sums of the symmetric rate evaluation (fluid_forces.h).
+  std::vector<double> force_x, force_y; // sum of pair forces on the particle [N/m]
+  std::vector<double> continuity_sum;   // sum_j V_j (v_i - v_j) . grad W_ij
+  std::vector<double> moment_sum;       // sum_j V_j r_ij^2 G_ij
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);

@@ -83,12 +83,12 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
                              fluid_.corrected_viscosity};
   if (first_step_ && viscous.corrected) {
     // K_i of the initial positions before the first real evaluation.
-    compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
+    compute_fluid_rates_symmetric(p, cells_, kernel, viscous, fluid_.body_force_x,
+                                  fluid_.body_force_y, motions, loads_, load_scratch_);
     std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
   }
-  rates_ =
-      compute_fluid_rates(p, cells_, kernel, viscous, fluid_.body_force_x, fluid_.body_force_y);
-  compute_boundary_loads(p, cells_, kernel, viscous, motions, loads_, load_scratch_);
+  rates_ = compute_fluid_rates_symmetric(p, cells_, kernel, viscous, fluid_.body_force_x,
+                                         fluid_.body_force_y, motions, loads_, load_scratch_);
   if (viscous.corrected) // 1/K at x^n, for the next step
     std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
   StepProblem problem;

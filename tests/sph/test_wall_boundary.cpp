@@ -187,3 +187,61 @@ TEST(Momentum, FluidAtRestStaysAtRestUnderGravity) {
   EXPECT_LT(solver.last_rates().max_speed, 1e-3 * std::sqrt(g * box.height));
   EXPECT_NEAR(weight_carried, weight, 0.01 * weight); // the walls carry the fluid's weight
 }
+
+TEST(Momentum, SymmetricPairLoopAgreesWithGatherForm) {
+  // The solver evaluates each pair once (compute_fluid_rates_symmetric); the gather form
+  // evaluates it from both sides independently. Both must give the same rates and loads.
+  Box box = make_box();
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> jitter(-0.25, 0.25), speed(-0.01, 0.01), rho(995, 1005);
+  for (std::size_t i = 0; i < box.particles.size(); ++i)
+    if (box.particles.is_fluid(i)) {
+      box.particles.x[i] += jitter(random) * box.spacing;
+      box.particles.y[i] += jitter(random) * box.spacing;
+      box.particles.vx[i] = speed(random);
+      box.particles.vy[i] = speed(random);
+      box.particles.rho[i] = rho(random);
+    }
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 2e-3;
+  fluid.speed_of_sound = 0.3;
+  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                          Kernel::wendland_c2};
+  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  std::vector<RigidMotion> motions(2);
+  motions[0].velocity_x = -0.01;
+  motions[1].velocity_x = 0.01;
+  ASSERT_TRUE(solver.evaluate(motions).ok); // symmetric form, sets the state at t_n
+  ParticleArrays gather = solver.particles();
+  const auto symmetric_loads = solver.body_loads();
+  const WendlandC2 kernel(1.3 * box.spacing);
+  const ViscousModel viscous{fluid.viscosity, 1.3 * box.spacing, true};
+  // Same 1/K as the symmetric evaluation used (it swapped in the new one afterwards).
+  std::vector<double> kappa_used = gather.inverse_viscous_moment;
+  ASSERT_TRUE(solver.evaluate(motions).ok); // K of these positions is now the one in use
+  gather = solver.particles();
+  compute_fluid_rates(gather, solver.cells(), kernel, viscous, 0.0, 0.0);
+  std::vector<BodyLoad> gather_loads(2), scratch;
+  compute_boundary_loads(gather, solver.cells(), kernel, viscous, motions, gather_loads, scratch);
+  const ParticleArrays& p = solver.particles();
+  double scale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    scale = std::max(scale, std::hypot(p.ax[i], p.ay[i]));
+  ASSERT_GT(scale, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fluid(i))
+      continue;
+    ASSERT_NEAR(gather.ax[i], p.ax[i], 1e-11 * scale) << i;
+    ASSERT_NEAR(gather.ay[i], p.ay[i], 1e-11 * scale) << i;
+    ASSERT_NEAR(gather.drho_dt[i], p.drho_dt[i], 1e-11 * std::abs(p.drho_dt[i]) + 1e-14) << i;
+  }
+  for (int b = 0; b < 2; ++b) {
+    const double load_scale =
+        std::hypot(solver.body_loads()[b].force_x, solver.body_loads()[b].force_y);
+    EXPECT_NEAR(gather_loads[b].force_x, solver.body_loads()[b].force_x, 1e-10 * load_scale);
+    EXPECT_NEAR(gather_loads[b].force_y, solver.body_loads()[b].force_y, 1e-10 * load_scale);
+  }
+  (void)symmetric_loads;
+  (void)kappa_used;
+}
