@@ -24,54 +24,33 @@ void CellList::setup(double length, double y_min, double y_max, double support) 
   forward_spans_.assign(max_spans * cell_count(), NeighbourSpan{0, 0, 0.0});
   forward_span_count_.assign(cell_count(), 0);
   const long reach = subdivisions;
-  auto cell_index = [this](long cx, long cy) {
-    return static_cast<std::uint32_t>(cy * cells_x_ + cx);
+  // Appends the cells first..last of `row` (first may be < 0, last >= cells_x: the part
+  // beyond the seam becomes a second span seen through the periodic shift).
+  auto add_row = [this, length](NeighbourSpan* spans, int& count, long row, long first, long last) {
+    auto index = [this, row](long cx) { return static_cast<std::uint32_t>(row * cells_x_ + cx); };
+    if (first < 0) {
+      spans[count++] = {index(0), index(last), 0.0};
+      spans[count++] = {index(first + cells_x_), index(cells_x_ - 1), -length};
+    } else if (last >= cells_x_) {
+      spans[count++] = {index(first), index(cells_x_ - 1), 0.0};
+      spans[count++] = {index(0), index(last - cells_x_), length};
+    } else {
+      spans[count++] = {index(first), index(last), 0.0};
+    }
   };
   for (long cy = 0; cy < cells_y_; ++cy) {
     for (long cx = 0; cx < cells_x_; ++cx) {
       const std::size_t cell = cy * cells_x_ + cx;
-      NeighbourSpan* spans = &spans_[max_spans * cell];
+      // Full neighbourhood: rows cy-reach..cy+reach, cells cx-reach..cx+reach.
       int count = 0;
-      for (long row = cy - reach; row <= cy + reach; ++row) {
-        if (row < 0 || row >= cells_y_)
-          continue;
-        const long first = cx - reach, last = cx + reach;
-        if (first < 0) { // part of the range is one period to the left
-          spans[count++] = {cell_index(0, row), cell_index(last, row), 0.0};
-          spans[count++] = {cell_index(first + cells_x_, row), cell_index(cells_x_ - 1, row),
-                            -length};
-        } else if (last >= cells_x_) {
-          spans[count++] = {cell_index(first, row), cell_index(cells_x_ - 1, row), 0.0};
-          spans[count++] = {cell_index(0, row), cell_index(last - cells_x_, row), length};
-        } else {
-          spans[count++] = {cell_index(first, row), cell_index(last, row), 0.0};
-        }
-      }
+      for (long row = std::max(0L, cy - reach); row <= std::min(cells_y_ - 1, cy + reach); ++row)
+        add_row(&spans_[max_spans * cell], count, row, cx - reach, cx + reach);
       span_count_[cell] = static_cast<std::uint8_t>(count);
-
       // Forward half: own row cx..cx+reach, then rows cy+1..cy+reach in full.
-      NeighbourSpan* forward = &forward_spans_[max_spans * cell];
       int forward_count = 0;
-      if (cx + reach >= cells_x_) {
-        forward[forward_count++] = {cell_index(cx, cy), cell_index(cells_x_ - 1, cy), 0.0};
-        forward[forward_count++] = {cell_index(0, cy), cell_index(cx + reach - cells_x_, cy),
-                                    length};
-      } else {
-        forward[forward_count++] = {cell_index(cx, cy), cell_index(cx + reach, cy), 0.0};
-      }
-      for (long row = cy + 1; row <= cy + reach && row < cells_y_; ++row) {
-        const long first = cx - reach, last = cx + reach;
-        if (first < 0) {
-          forward[forward_count++] = {cell_index(0, row), cell_index(last, row), 0.0};
-          forward[forward_count++] = {cell_index(first + cells_x_, row),
-                                      cell_index(cells_x_ - 1, row), -length};
-        } else if (last >= cells_x_) {
-          forward[forward_count++] = {cell_index(first, row), cell_index(cells_x_ - 1, row), 0.0};
-          forward[forward_count++] = {cell_index(0, row), cell_index(last - cells_x_, row), length};
-        } else {
-          forward[forward_count++] = {cell_index(first, row), cell_index(last, row), 0.0};
-        }
-      }
+      add_row(&forward_spans_[max_spans * cell], forward_count, cy, cx, cx + reach);
+      for (long row = cy + 1; row <= std::min(cells_y_ - 1, cy + reach); ++row)
+        add_row(&forward_spans_[max_spans * cell], forward_count, row, cx - reach, cx + reach);
       forward_span_count_[cell] = static_cast<std::uint8_t>(forward_count);
     }
   }

@@ -9,6 +9,22 @@
 
 namespace magchain::sph {
 
+namespace {
+// loads[b] = sum over threads t of scratch[bodies * t + b].
+void sum_thread_loads(const std::vector<BodyLoad>& scratch, int threads,
+                      std::vector<BodyLoad>& loads) {
+  const std::size_t bodies = loads.size();
+  for (std::size_t b = 0; b < bodies; ++b) {
+    loads[b] = BodyLoad{};
+    for (int t = 0; t < threads; ++t) {
+      loads[b].force_x += scratch[bodies * t + b].force_x;
+      loads[b].force_y += scratch[bodies * t + b].force_y;
+      loads[b].torque += scratch[bodies * t + b].torque;
+    }
+  }
+}
+} // namespace
+
 template <typename Kernel>
 FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
                                      const ViscousModel& viscous, double body_force_x,
@@ -153,14 +169,7 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
       load.torque += rx * fy - ry * fx;
     }
   }
-  for (std::size_t b = 0; b < bodies; ++b) {
-    loads[b] = BodyLoad{};
-    for (int t = 0; t < threads; ++t) {
-      loads[b].force_x += scratch[bodies * t + b].force_x;
-      loads[b].force_y += scratch[bodies * t + b].force_y;
-      loads[b].torque += scratch[bodies * t + b].torque;
-    }
-  }
+  sum_thread_loads(scratch, threads, loads);
 }
 
 template <typename Kernel>
@@ -296,14 +305,7 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
       }
     }
   }
-  for (std::size_t b = 0; b < bodies; ++b) {
-    loads[b] = BodyLoad{};
-    for (int t = 0; t < threads; ++t) {
-      loads[b].force_x += scratch[bodies * t + b].force_x;
-      loads[b].force_y += scratch[bodies * t + b].force_y;
-      loads[b].torque += scratch[bodies * t + b].torque;
-    }
-  }
+  sum_thread_loads(scratch, threads, loads);
   FluidRateSummary summary;
   summary.max_acceleration = std::sqrt(max_a2);
   summary.max_speed = std::sqrt(max_v2);

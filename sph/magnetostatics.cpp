@@ -231,7 +231,7 @@ bool MagnetostaticSolver::fluid_field_at(double x, double y, double& hx, double&
 std::vector<CylinderMaxwellLoad>
 MagnetostaticSolver::cylinder_loads(const std::vector<std::array<double, 2>>& centers,
                                     double radius, double mu0, double wall_bottom, double wall_top,
-                                    int ring_points) const {
+                                    int ring_points, double ring_offset) const {
   if (ring_points < 8)
     throw std::invalid_argument("MagnetostaticSolver: fewer than 8 ring points");
   std::vector<CylinderMaxwellLoad> loads(centers.size());
@@ -250,7 +250,7 @@ MagnetostaticSolver::cylinder_loads(const std::vector<std::array<double, 2>>& ce
     }
     if (gap <= 0)
       throw std::invalid_argument("MagnetostaticSolver: overlapping cylinders or walls");
-    const double ring = radius + std::min(1.5 * options_.spacing, 0.5 * gap);
+    const double ring = radius + std::min(ring_offset * options_.spacing, 0.5 * gap);
     const double ds = 2.0 * M_PI * ring / ring_points;
     CylinderMaxwellLoad& load = loads[k];
     load.ring_radius = ring;

@@ -77,7 +77,8 @@ public:
   bool fluid_field_at(double x, double y, double& hx, double& hy) const;
 
   /// Maxwell-stress loads (M3) on cylinders of `radius` at `centers` in a fluid of `mu0`;
-  /// walls at y = wall_bottom, wall_top bound the ring radius as well.
+  /// walls at y = wall_bottom, wall_top bound the ring radius as well; delta = ring_offset dp
+  /// unless the gap is smaller.
   std::vector<CylinderMaxwellLoad> cylinder_loads(const std::vector<std::array<double, 2>>& centers,
                                                   double radius, double mu0, double wall_bottom,
                                                   double wall_top, int ring_points = 360) const;

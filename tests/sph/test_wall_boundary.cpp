@@ -30,6 +30,30 @@ Box make_box(int wall_layers = 3) {
   return box;
 }
 
+// Fluid with jittered positions, random velocities and densities between walls at rest.
+WCSPHSolver disordered_solver(unsigned seed, double jitter_fraction, double viscosity,
+                              double speed_of_sound) {
+  Box box = make_box();
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> jitter(-jitter_fraction, jitter_fraction),
+      speed(-0.01, 0.01), rho(990, 1010);
+  for (std::size_t i = 0; i < box.particles.size(); ++i)
+    if (box.particles.is_fluid(i)) {
+      box.particles.x[i] += jitter(random) * box.spacing;
+      box.particles.y[i] += jitter(random) * box.spacing;
+      box.particles.vx[i] = speed(random);
+      box.particles.vy[i] = speed(random);
+      box.particles.rho[i] = rho(random);
+    }
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = viscosity;
+  fluid.speed_of_sound = speed_of_sound;
+  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                          Kernel::wendland_c2};
+  return WCSPHSolver(std::move(box.particles), fluid, geometry, 2);
+}
+
 } // namespace
 
 TEST(ChannelLattice, FillsChannelAndWalls) {
@@ -118,24 +142,7 @@ TEST(WallBoundary, NoSlipVelocityMirrorsTheFluid) {
 TEST(Momentum, FluidAndWallsExchangeExactlyOppositeForces) {
   // Disordered fluid with random velocities between walls: the rate of change of the
   // fluid momentum equals minus the sum of the loads on the walls (Newton's third law).
-  Box box = make_box();
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> jitter(-0.2, 0.2), speed(-0.01, 0.01), rho(990, 1010);
-  for (std::size_t i = 0; i < box.particles.size(); ++i)
-    if (box.particles.is_fluid(i)) {
-      box.particles.x[i] += jitter(random) * box.spacing;
-      box.particles.y[i] += jitter(random) * box.spacing;
-      box.particles.vx[i] = speed(random);
-      box.particles.vy[i] = speed(random);
-      box.particles.rho[i] = rho(random);
-    }
-  FluidModel fluid;
-  fluid.rest_density = 1000;
-  fluid.viscosity = 1e-3;
-  fluid.speed_of_sound = 0.5;
-  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
-                          Kernel::wendland_c2};
-  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  WCSPHSolver solver = disordered_solver(7, 0.2, 1e-3, 0.5);
   std::vector<RigidMotion> motions(2);
   motions[0].velocity_x = -0.01;
   motions[1].velocity_x = 0.01;
@@ -191,36 +198,18 @@ TEST(Momentum, FluidAtRestStaysAtRestUnderGravity) {
 TEST(Momentum, SymmetricPairLoopAgreesWithGatherForm) {
   // The solver evaluates each pair once (compute_fluid_rates_symmetric); the gather form
   // evaluates it from both sides independently. Both must give the same rates and loads.
-  Box box = make_box();
-  std::mt19937 random(11);
-  std::uniform_real_distribution<double> jitter(-0.25, 0.25), speed(-0.01, 0.01), rho(995, 1005);
-  for (std::size_t i = 0; i < box.particles.size(); ++i)
-    if (box.particles.is_fluid(i)) {
-      box.particles.x[i] += jitter(random) * box.spacing;
-      box.particles.y[i] += jitter(random) * box.spacing;
-      box.particles.vx[i] = speed(random);
-      box.particles.vy[i] = speed(random);
-      box.particles.rho[i] = rho(random);
-    }
-  FluidModel fluid;
-  fluid.rest_density = 1000;
-  fluid.viscosity = 2e-3;
-  fluid.speed_of_sound = 0.3;
-  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
-                          Kernel::wendland_c2};
-  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  WCSPHSolver solver = disordered_solver(11, 0.25, 2e-3, 0.3);
+  const double spacing = 0.0005;
   std::vector<RigidMotion> motions(2);
   motions[0].velocity_x = -0.01;
   motions[1].velocity_x = 0.01;
   ASSERT_TRUE(solver.evaluate(motions).ok); // symmetric form, sets the state at t_n
+  const WendlandC2 kernel(1.3 * spacing);
+  const ViscousModel viscous{2e-3, 1.3 * spacing, true};
+  // Evaluate again at the same positions: the 1/K in use is now that of these positions,
+  // the one the gather form below reads.
+  ASSERT_TRUE(solver.evaluate(motions).ok);
   ParticleArrays gather = solver.particles();
-  const auto symmetric_loads = solver.body_loads();
-  const WendlandC2 kernel(1.3 * box.spacing);
-  const ViscousModel viscous{fluid.viscosity, 1.3 * box.spacing, true};
-  // Same 1/K as the symmetric evaluation used (it swapped in the new one afterwards).
-  std::vector<double> kappa_used = gather.inverse_viscous_moment;
-  ASSERT_TRUE(solver.evaluate(motions).ok); // K of these positions is now the one in use
-  gather = solver.particles();
   compute_fluid_rates(gather, solver.cells(), kernel, viscous, 0.0, 0.0);
   std::vector<BodyLoad> gather_loads(2), scratch;
   compute_boundary_loads(gather, solver.cells(), kernel, viscous, motions, gather_loads, scratch);
@@ -242,6 +231,4 @@ TEST(Momentum, SymmetricPairLoopAgreesWithGatherForm) {
     EXPECT_NEAR(gather_loads[b].force_x, solver.body_loads()[b].force_x, 1e-10 * load_scale);
     EXPECT_NEAR(gather_loads[b].force_y, solver.body_loads()[b].force_y, 1e-10 * load_scale);
   }
-  (void)symmetric_loads;
-  (void)kappa_used;
 }
