@@ -1,6 +1,7 @@
 #include "magnetic_solver.h"
 
 #include "fe_magnetic_solver.h"
+#include "sph_magnetic_solver.h"
 
 namespace magchain {
 
@@ -10,8 +11,7 @@ std::unique_ptr<MagneticSolver> create_magnetic_solver(MagneticSolverKind kind,
   case MagneticSolverKind::fe:
     return std::make_unique<FEMagneticSolver>(scene);
   case MagneticSolverKind::sph:
-    throw InputError(
-        "Magnetics/solver = sph: the SPH magnetostatic solver is not available in this build yet");
+    return std::make_unique<SPHMagneticSolver>(scene);
   case MagneticSolverKind::none:
     break;
   }

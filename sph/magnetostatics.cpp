@@ -1,0 +1,288 @@
+#include "magnetostatics.h"
+
+// This library is compiled with -march=native (AVX: Eigen would align heap blocks to 32 bytes
+// with its own malloc wrapper) while other Eigen users in the program are not; the inline
+// Eigen allocators of both must agree, so keep Eigen's default 16-byte alignment here.
+#define EIGEN_MAX_ALIGN_BYTES 16
+#define EIGEN_MAX_STATIC_ALIGN_BYTES 16
+#include <Eigen/Dense>
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace magchain::sph {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+template <typename Function> auto with_kernel(Kernel kind, double h, Function&& f) {
+  if (kind == Kernel::quintic_spline)
+    return f(QuinticSpline(h));
+  return f(WendlandC2(h));
+}
+
+constexpr std::size_t no_particle = std::numeric_limits<std::size_t>::max();
+
+} // namespace
+
+MagnetostaticSolver::MagnetostaticSolver(const MagnetostaticParticles& particles,
+                                         const MagnetostaticOptions& options)
+    : options_(options) {
+  const std::size_t n = particles.size();
+  if (particles.y.size() != n || particles.volume.size() != n ||
+      particles.permeability.size() != n || particles.dirichlet.size() != n ||
+      particles.potential.size() != n || particles.region.size() != n)
+    throw std::invalid_argument("MagnetostaticSolver: particle arrays of different sizes");
+  if (options.smoothing_length <= 0 || options.spacing <= 0 || options.length <= 0)
+    throw std::invalid_argument("MagnetostaticSolver: non-positive length scale");
+  const double support =
+      (options.kernel == Kernel::quintic_spline ? 3.0 : 2.0) * options.smoothing_length;
+  cells_.setup(options.length, options.y_min, options.y_max, support);
+  cells_.build(particles.x, particles.y, order_);
+  // Particles into cell order (contiguous neighbour spans).
+  auto permute = [this](const auto& in, auto& out) {
+    out.resize(in.size());
+    for (std::size_t k = 0; k < order_.size(); ++k)
+      out[k] = in[order_[k]];
+  };
+  permute(particles.x, p_.x);
+  permute(particles.y, p_.y);
+  permute(particles.volume, p_.volume);
+  permute(particles.permeability, p_.permeability);
+  permute(particles.dirichlet, p_.dirichlet);
+  permute(particles.potential, p_.potential);
+  permute(particles.region, p_.region);
+}
+
+template <typename KernelType>
+void MagnetostaticSolver::assemble_and_solve(const KernelType& kernel) {
+  const auto start = Clock::now();
+  const std::size_t n = p_.size();
+  std::vector<std::int64_t> unknown(n, -1);
+  std::size_t unknowns = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!p_.dirichlet[i])
+      unknown[i] = static_cast<std::int64_t>(unknowns++);
+  if (unknowns == 0)
+    throw std::invalid_argument("MagnetostaticSolver: no unknown particles");
+
+  // (M1) times V_i / (mu_ref dp^4): symmetric weights w_ij of order one.
+  const double mu_ref = *std::min_element(p_.permeability.begin(), p_.permeability.end());
+  const double dp2 = options_.spacing * options_.spacing;
+  const double scale = 1.0 / (mu_ref * dp2 * dp2);
+  const double eta2 = 0.01 * kernel.h * kernel.h;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(unknowns * 32);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns), guess(unknowns);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (unknown[i] < 0)
+      continue;
+    const std::int64_t row = unknown[i];
+    guess[row] = p_.potential[i];
+    const double mu_i = p_.permeability[i], vi = p_.volume[i];
+    double diagonal = 0, b = 0;
+    cells_.for_each_neighbour(
+        p_.x[i], p_.y[i], cells_.cell_of_particle(i), kernel.support_squared, p_.x.data(),
+        p_.y.data(), i, [&](std::uint32_t j, double, double, double r2) {
+          const double mu_j = p_.permeability[j];
+          const double mu_ij = 2.0 * mu_i * mu_j / (mu_i + mu_j);
+          // -2 V_i V_j mu_ij r.grad W / (r^2 + 0.01 h^2) > 0, r.grad_i W_ij = r^2 F(r)
+          const double w = -2.0 * vi * p_.volume[j] * mu_ij * r2 *
+                           kernel.gradient_factor(std::sqrt(r2)) / (r2 + eta2) * scale;
+          diagonal += w;
+          if (unknown[j] >= 0)
+            entries.emplace_back(row, unknown[j], -w);
+          else
+            b += w * p_.potential[j];
+        });
+    entries.emplace_back(row, row, diagonal);
+    rhs[row] = b;
+  }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> matrix(unknowns, unknowns);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  result_.unknowns = unknowns;
+  result_.nonzeros = static_cast<std::size_t>(matrix.nonZeros());
+  {
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> transpose = matrix.transpose();
+    const double largest = matrix.coeffs().cwiseAbs().maxCoeff();
+    result_.symmetry_defect = Eigen::SparseMatrix<double, Eigen::RowMajor>(matrix - transpose)
+                                  .coeffs()
+                                  .cwiseAbs()
+                                  .maxCoeff() /
+                              largest;
+  }
+  result_.assembly_time = seconds_since(start);
+
+  const auto solve_start = Clock::now();
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor>,
+                           Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>
+      cg;
+  cg.setTolerance(options_.solver_tolerance);
+  cg.setMaxIterations(options_.max_iterations > 0 ? options_.max_iterations
+                                                  : static_cast<int>(10 * unknowns));
+  cg.compute(matrix);
+  const Eigen::VectorXd solution = cg.solveWithGuess(rhs, guess);
+  if (cg.info() != Eigen::Success)
+    throw std::runtime_error("MagnetostaticSolver: conjugate gradients did not converge");
+  result_.iterations = static_cast<int>(cg.iterations());
+  const double rhs_norm = rhs.norm();
+  result_.residual = (rhs - matrix * solution).norm() / (rhs_norm > 0 ? rhs_norm : 1.0);
+  phi_ = p_.potential;
+  for (std::size_t i = 0; i < n; ++i)
+    if (unknown[i] >= 0)
+      phi_[i] = solution[unknown[i]];
+  result_.solve_time = seconds_since(solve_start);
+}
+
+template <typename KernelType> void MagnetostaticSolver::particle_fields(const KernelType& kernel) {
+  const auto start = Clock::now();
+  const std::size_t n = p_.size();
+  hx_.assign(n, 0.0);
+  hy_.assign(n, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    // (M2) over neighbours of the same region
+    double gx = 0, gy = 0, lxx = 0, lxy = 0, lyy = 0;
+    const std::int32_t region = p_.region[i];
+    const double phi_i = phi_[i];
+    cells_.for_each_neighbour(
+        p_.x[i], p_.y[i], cells_.cell_of_particle(i), kernel.support_squared, p_.x.data(),
+        p_.y.data(), i, [&](std::uint32_t j, double dx, double dy, double r2) {
+          if (p_.region[j] != region)
+            return;
+          const double vf = p_.volume[j] * kernel.gradient_factor(std::sqrt(r2));
+          gx += vf * (phi_[j] - phi_i) * dx;
+          gy += vf * (phi_[j] - phi_i) * dy;
+          lxx -= vf * dx * dx;
+          lxy -= vf * dx * dy;
+          lyy -= vf * dy * dy;
+        });
+    const double det = lxx * lyy - lxy * lxy;
+    if (std::abs(det) > 1e-6 * (lxx * lxx + lyy * lyy) && det != 0.0) {
+      hx_[i] = (lyy * gx - lxy * gy) / det;
+      hy_[i] = (lxx * gy - lxy * gx) / det;
+    } else if (lxx != 0.0 && lyy != 0.0) { // degenerate stencil: diagonal correction only
+      hx_[i] = gx / lxx;
+      hy_[i] = gy / lyy;
+    }
+  }
+  result_.gradient_time = seconds_since(start);
+}
+
+const MagnetostaticSolution& MagnetostaticSolver::solve() {
+  with_kernel(options_.kernel, options_.smoothing_length, [this](const auto& kernel) {
+    assemble_and_solve(kernel);
+    particle_fields(kernel);
+    return 0;
+  });
+  const std::size_t n = p_.size();
+  result_.phi.resize(n);
+  result_.hx.resize(n);
+  result_.hy.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    result_.phi[order_[k]] = phi_[k];
+    result_.hx[order_[k]] = hx_[k];
+    result_.hy[order_[k]] = hy_[k];
+  }
+  return result_;
+}
+
+template <typename KernelType>
+bool MagnetostaticSolver::fit_field(const KernelType& kernel, double x, double y, double& hx,
+                                    double& hy) const {
+  // (M4): minimise sum_j w_j (H_j - c - g . d_j)^2, d_j = (r_j - r) / h, w_j = V_j W(|r_j - r|)
+  x -= options_.length * std::floor(x / options_.length);
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d bx = Eigen::Vector3d::Zero(), by = Eigen::Vector3d::Zero();
+  const double inv_h = 1.0 / kernel.h;
+  cells_.for_each_neighbour(x, y, cells_.cell_of(x, y), kernel.support_squared, p_.x.data(),
+                            p_.y.data(), no_particle,
+                            [&](std::uint32_t j, double dx, double dy, double r2) {
+                              if (p_.region[j] != 0 || p_.dirichlet[j])
+                                return;
+                              const double w = p_.volume[j] * kernel.value(std::sqrt(r2));
+                              const Eigen::Vector3d basis(1.0, -dx * inv_h, -dy * inv_h);
+                              moment += w * basis * basis.transpose();
+                              bx += w * hx_[j] * basis;
+                              by += w * hy_[j] * basis;
+                            });
+  const double shepard = moment(0, 0);
+  if (shepard <= 0.0)
+    return false;
+  const double det = moment.determinant();
+  if (det > 1e-8 * shepard * shepard * shepard) {
+    const Eigen::Matrix3d inverse = moment.inverse();
+    hx = inverse.row(0).dot(bx);
+    hy = inverse.row(0).dot(by);
+  } else {
+    hx = bx[0] / shepard;
+    hy = by[0] / shepard;
+  }
+  return true;
+}
+
+bool MagnetostaticSolver::fluid_field_at(double x, double y, double& hx, double& hy) const {
+  if (hx_.empty())
+    throw std::logic_error("MagnetostaticSolver: fluid_field_at before solve");
+  return with_kernel(options_.kernel, options_.smoothing_length,
+                     [&](const auto& kernel) { return fit_field(kernel, x, y, hx, hy); });
+}
+
+std::vector<CylinderMaxwellLoad>
+MagnetostaticSolver::cylinder_loads(const std::vector<std::array<double, 2>>& centers,
+                                    double radius, double mu0, double wall_bottom, double wall_top,
+                                    int ring_points, double ring_offset) const {
+  if (ring_points < 8)
+    throw std::invalid_argument("MagnetostaticSolver: fewer than 8 ring points");
+  std::vector<CylinderMaxwellLoad> loads(centers.size());
+  const double length = options_.length;
+  const double offset = ring_offset > 0
+                            ? ring_offset
+                            : 2.0 * (options_.kernel == Kernel::quintic_spline ? 3.0 : 2.0) *
+                                  options_.smoothing_length;
+  for (std::size_t k = 0; k < centers.size(); ++k) {
+    const double cx = centers[k][0], cy = centers[k][1];
+    // delta of (M3): twice the kernel support, at most half the gap to the nearest surface
+    double gap = std::min(cy - radius - wall_bottom, wall_top - cy - radius);
+    for (std::size_t m = 0; m < centers.size(); ++m) {
+      if (m == k)
+        continue;
+      double dx = centers[m][0] - cx;
+      dx -= length * std::round(dx / length);
+      const double dy = centers[m][1] - cy;
+      gap = std::min(gap, std::sqrt(dx * dx + dy * dy) - 2.0 * radius);
+    }
+    if (gap <= 0)
+      throw std::invalid_argument("MagnetostaticSolver: overlapping cylinders or walls");
+    const double ring = radius + std::min(offset, 0.5 * gap);
+    const double ds = 2.0 * M_PI * ring / ring_points;
+    CylinderMaxwellLoad& load = loads[k];
+    load.ring_radius = ring;
+    for (int q = 0; q < ring_points; ++q) {
+      const double theta = 2.0 * M_PI * q / ring_points;
+      const double nx = std::cos(theta), ny = std::sin(theta);
+      double hx = 0, hy = 0;
+      if (!fluid_field_at(cx + ring * nx, cy + ring * ny, hx, hy))
+        throw std::runtime_error("MagnetostaticSolver: a Maxwell-stress point has no fluid "
+                                 "particle within the kernel support (resolution too coarse)");
+      const double hn = hx * nx + hy * ny, h2 = hx * hx + hy * hy;
+      const double tx = mu0 * (hx * hn - 0.5 * h2 * nx); // T n
+      const double ty = mu0 * (hy * hn - 0.5 * h2 * ny);
+      load.force_x += tx * ds;
+      load.force_y += ty * ds;
+      load.torque_z += ring * (nx * ty - ny * tx) * ds;
+    }
+  }
+  return loads;
+}
+
+} // namespace magchain::sph

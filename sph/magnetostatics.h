@@ -1,0 +1,106 @@
+// SPH magnetostatics of the paper (section 2.2, eq. 7): div(mu grad phi) = 0, H = grad phi,
+// on particles of a channel periodic in x; wall particles carry the Dirichlet potential.
+//
+// Discrete operator (Morris 1997 / Cleary & Monaghan 1999 form, harmonic-mean permeability
+// mu_ij = 2 mu_i mu_j / (mu_i + mu_j), which keeps the normal flux mu dphi/dn continuous):
+//   sum_j V_j mu_ij 2 r_ij . grad_i W_ij / (r_ij^2 + 0.01 h^2) (phi_i - phi_j) = 0     (M1)
+// for every non-Dirichlet particle i. Multiplied by V_i the matrix is symmetric positive
+// definite (weights V_i V_j mu_ij are symmetric, r.grad W = r^2 F(r) < 0): conjugate
+// gradients with a diagonal preconditioner, relative tolerance `solver_tolerance`.
+//
+// Field at the particles, renormalised (first-order consistent) gradient over neighbours of
+// the same material (the field jumps across a cylinder surface; walls count as fluid):
+//   H_i = L_i^{-1} sum_j V_j (phi_j - phi_i) grad_i W_ij,
+//   L_i = sum_j V_j (r_j - r_i) (x) grad_i W_ij.                                      (M2)
+//
+// Force and torque on a cylinder (centre c, radius a) from the Maxwell stress in the fluid
+//   T = mu0 (H (x) H - |H|^2/2 I),  F = oint T n ds,  T_z = oint (r - c) x (T n) ds,    (M3)
+// on the circle |r - c| = a + delta, delta = min(2 x kernel support, half the smallest gap to
+// another cylinder's surface or to a wall): with delta = 2 support the MLS stencils of the
+// ring points hold only fluid particles whose own gradient stencils (M2) reach no cylinder
+// particle. Closer rings see the one-sided stencils of the jagged lattice surface: for an
+// oblique pair (chi = 1, a/dp = 9, centres off the lattice) |F1 + F2| / |F1| was 8 % at
+// delta = 2.6 dp and 0.3 % at 4 dp. Trapezoidal rule on `ring_points` points (spectrally
+// accurate for a smooth periodic integrand). H on the circle is the linear moving-least-
+// squares fit (kernel weights) of the particle fields H_j of fluid particles only     (M4)
+// (region 0, not Dirichlet); it falls back to the Shepard average where the fit is singular.
+#pragma once
+
+#include "cell_list.h"
+#include "wcsph_solver.h" // sph::Kernel
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace magchain::sph {
+
+/// Plain particle data of one magnetostatic problem (any order; results in the same order).
+struct MagnetostaticParticles {
+  std::vector<double> x, y;            // positions [m], x periodic on [0, length)
+  std::vector<double> volume;          // V_i [m^2]
+  std::vector<double> permeability;    // mu_i [H/m]: mu0 in fluid, (1 + chi) mu0 in cylinders
+  std::vector<std::uint8_t> dirichlet; // 1: potential prescribed (wall particles)
+  std::vector<double> potential;       // phi where dirichlet = 1, initial guess elsewhere [A]
+  std::vector<std::int32_t> region;    // 0: fluid and walls, k + 1: cylinder k (gradient stencils)
+  std::size_t size() const { return x.size(); }
+};
+
+struct MagnetostaticOptions {
+  double length = 0;           // periodic length L [m]
+  double y_min = 0, y_max = 0; // extent of all particles in y [m]
+  double spacing = 0;          // dp [m]
+  double smoothing_length = 0; // h [m]
+  Kernel kernel = Kernel::wendland_c2;
+  double solver_tolerance = 1e-10;
+  int max_iterations = 0; // 0: 10 x unknowns
+};
+
+struct MagnetostaticSolution {
+  std::vector<double> phi, hx, hy; // per particle, input order
+  int iterations = 0;
+  double residual = 0;        // |b - A phi| / |b| reached by CG
+  double symmetry_defect = 0; // max |A - A^T| / max |A| of the scaled matrix (round-off)
+  std::size_t unknowns = 0, nonzeros = 0;
+  double assembly_time = 0, solve_time = 0, gradient_time = 0; // [s]
+};
+
+struct CylinderMaxwellLoad {
+  double force_x = 0, force_y = 0, torque_z = 0; // per unit depth
+  double ring_radius = 0;                        // a + delta of (M3) [m]
+};
+
+/// Solves (M1) and evaluates (M2) on a fixed particle set; then loads (M3, M4).
+class MagnetostaticSolver {
+public:
+  MagnetostaticSolver(const MagnetostaticParticles& particles, const MagnetostaticOptions& options);
+
+  const MagnetostaticSolution& solve();
+  const MagnetostaticSolution& solution() const { return result_; }
+
+  /// H at (x, y) by the linear MLS fit (M4) of fluid-particle fields; false if no fit.
+  bool fluid_field_at(double x, double y, double& hx, double& hy) const;
+
+  /// Maxwell-stress loads (M3) on cylinders of `radius` at `centers` in a fluid of `mu0`;
+  /// walls at y = wall_bottom, wall_top bound the ring radius as well; delta = ring_offset
+  /// [m] (0: twice the kernel support) unless half the gap is smaller.
+  std::vector<CylinderMaxwellLoad> cylinder_loads(const std::vector<std::array<double, 2>>& centers,
+                                                  double radius, double mu0, double wall_bottom,
+                                                  double wall_top, int ring_points = 360,
+                                                  double ring_offset = 0) const;
+
+private:
+  template <typename KernelType> void assemble_and_solve(const KernelType& kernel);
+  template <typename KernelType> void particle_fields(const KernelType& kernel);
+  template <typename KernelType>
+  bool fit_field(const KernelType& kernel, double x, double y, double& hx, double& hy) const;
+
+  MagnetostaticOptions options_;
+  MagnetostaticParticles p_;         // in cell-list order
+  std::vector<std::uint32_t> order_; // sorted index -> input index
+  CellList cells_;
+  std::vector<double> hx_, hy_, phi_; // sorted order
+  MagnetostaticSolution result_;
+};
+
+} // namespace magchain::sph
