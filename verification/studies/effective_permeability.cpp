@@ -6,6 +6,7 @@
 // (verification/reference/multipole.h), for area fractions f = pi a^2 / L^2 = 0.1 .. 0.7.
 #include "fem/magnetostatics.h"
 #include "verification/reference/multipole.h"
+#include "verification/results_table.h"
 #include "verification/study.h"
 
 #include <cmath>
@@ -38,21 +39,11 @@ int run_effective_permeability(const verification::StudyOptions& study) {
     o.cylinder_mesh_size = 0.5;
     fem::solve_magnetostatics(warm, o);
   }
-  std::filesystem::create_directories(study.results_directory);
-  const std::string base = study.results_directory + "/effective-permeability";
-  std::ofstream csv(base + ".csv");
-  std::ofstream md(base + ".md");
-  csv << "beta,area_fraction,degree,mesh_size_over_a,dofs,computed,reference,relative_error,"
-         "wall_time_s\n"
-      << std::setprecision(10);
-  md << "# Effective permeability of a square array (FE channel cell vs Rayleigh multipoles)\n\n"
-     << "Produced by `./magchain verify effective-permeability" << (study.quick ? " --quick" : "")
-     << "`. One centred cylinder in an L x L cell, periodic in x, phi = 0 / H0 L on the walls; "
-     << "mu_eff/mu0 = int mu |grad phi|^2 / (mu0 H0^2 L^2). Reference: "
-     << "`reference::square_array_effective_permeability` (multipole). FE: gmsh fitted quad "
-     << "mesh, cylinder mesh size h, 3 cells across the narrow gaps, MappingQ(degree + 1).\n\n"
-     << "| beta | f | Q | h/a | DoFs | FE mu_eff/mu0 | reference | rel. error | wall s |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+  verification::ResultsTable table("effective-permeability",
+                                   {"beta", "area_fraction", "degree", "mesh_size_over_a", "dofs",
+                                    "computed", "reference", "relative_error", "wall_time_s",
+                                    "quick"});
+  using verification::ResultsTable;
   for (double beta : betas)
     for (double f : fractions) {
       const double reference = reference::square_array_effective_permeability(beta, f);
@@ -72,18 +63,26 @@ int run_effective_permeability(const verification::StudyOptions& study) {
         const auto r = fem::solve_magnetostatics(p, o);
         const double mu_eff = r.field_energy / (mu0 * L * L);
         const double error = std::abs(mu_eff - reference) / reference;
-        csv << beta << ',' << f << ',' << degree << ',' << o.cylinder_mesh_size << ',' << r.dofs
-            << ',' << mu_eff << ',' << reference << ',' << error << ',' << r.wall_time << '\n';
-        md << "| " << beta << " | " << f << " | " << degree << " | " << o.cylinder_mesh_size
-           << " | " << r.dofs << " | " << std::setprecision(9) << mu_eff << " | " << reference
-           << " | " << std::setprecision(2) << std::scientific << error << std::defaultfloat
-           << " | " << std::setprecision(3) << r.wall_time << " |\n";
+        table.add_row({ResultsTable::number(beta), ResultsTable::number(f), std::to_string(degree),
+                       ResultsTable::number(o.cylinder_mesh_size), std::to_string(r.dofs),
+                       ResultsTable::number(mu_eff, 10), ResultsTable::number(reference, 10),
+                       ResultsTable::number(error, 3), ResultsTable::number(r.wall_time, 3),
+                       study.quick ? "1" : "0"});
         std::cerr << "beta " << beta << " f " << f << " Q" << degree << " dofs " << r.dofs
                   << " mu_eff " << std::setprecision(9) << mu_eff << " ref " << reference
                   << std::setprecision(3) << " err " << error << " t " << r.wall_time << "\n";
       }
     }
-  std::cerr << "wrote " << base << ".{csv,md}\n";
+  table.write(study.results_directory,
+              "Effective permeability of a square array (FE channel cell vs Rayleigh multipoles)",
+              std::string("./magchain verify effective-permeability") +
+                  (study.quick ? " --quick" : ""),
+              "One centred cylinder in an L x L cell, periodic in x, phi = 0 / H0 L on the walls; "
+              "mu_eff/mu0 = int mu |grad phi|^2 / (mu0 H0^2 L^2). Reference: "
+              "`reference::square_array_effective_permeability` (multipole). FE: gmsh fitted quad "
+              "mesh, cylinder mesh size h (h/a column), 3 cells across the narrow gaps, "
+              "MappingQ(degree + 1).");
+  std::cerr << "wrote " << study.results_directory << "/effective-permeability.{csv,md}\n";
   return 0;
 }
 

@@ -12,6 +12,7 @@
 // reference force (max over cylinders); for the zero single-cylinder force: |F|/(mu0 H0^2 a).
 #include "fem/magnetostatics.h"
 #include "verification/reference/multipole.h"
+#include "verification/results_table.h"
 #include "verification/study.h"
 
 #include <chrono>
@@ -25,6 +26,8 @@
 #include <vector>
 
 namespace {
+
+using magchain::verification::ResultsTable;
 
 using namespace magchain;
 using Centers = std::vector<std::array<double, 2>>;
@@ -54,35 +57,25 @@ public:
               << " s\n"
               << std::setprecision(6);
   }
-  void write(const std::string& directory, const std::string& name, const std::string& command) {
-    std::filesystem::create_directories(directory);
-    std::ofstream csv(directory + "/" + name + ".csv");
-    csv << "test,configuration,chi,gap_over_a,degree,mesh_size_over_a,formula,quantity,dofs,cells,"
-           "computed,reference,relative_error,wall_time_s\n";
-    csv << std::setprecision(10);
+  void write(const std::string& directory, const std::string& name, bool quick) {
+    ResultsTable table(name, {"test", "configuration", "chi", "gap_over_a", "degree",
+                              "mesh_size_over_a", "formula", "quantity", "dofs", "cells",
+                              "computed", "reference", "relative_error", "wall_time_s", "quick"});
     for (const auto& r : rows)
-      csv << r.test << ',' << r.configuration << ',' << r.chi << ',' << r.gap << ',' << r.degree
-          << ',' << r.mesh_size << ',' << r.formula << ',' << r.quantity << ',' << r.dofs << ','
-          << r.cells << ',' << r.computed << ',' << r.reference << ',' << r.error << ','
-          << r.wall_time << '\n';
-    std::ofstream md(directory + "/" + name + ".md");
-    md << "# FE magnetic forces (fem/) against references\n\n"
-       << "Produced by `" << command << "`. Forces in units of mu0 H0^2 a (per unit depth); "
-       << "relative error |F - F_ref| / |F_ref| (max over cylinders), for zero references the "
-       << "absolute value. Pair/triple references: Rayleigh multipole solution "
-       << "(verification/reference/multipole.h); chain9: a fine Q3 FE solution (cylinder mesh "
-       << "size a/10, 6 cells per gap). Wall times on this machine (2 cores, shared), one "
-       << "thread, including mesh generation unless the configuration says `reused`.\n\n"
-       << "| test | configuration | chi | gap/a | Q | h/a | formula | quantity | DoFs | computed | "
-          "reference | rel. error | wall s |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& r : rows) {
-      md << "| " << r.test << " | " << r.configuration << " | " << r.chi << " | "
-         << std::setprecision(4) << r.gap << " | " << r.degree << " | " << r.mesh_size << " | "
-         << r.formula << " | " << r.quantity << " | " << r.dofs << " | " << std::setprecision(9)
-         << r.computed << " | " << r.reference << " | " << std::setprecision(2) << std::scientific
-         << r.error << std::defaultfloat << " | " << std::setprecision(3) << r.wall_time << " |\n";
-    }
+      table.add_row(
+          {r.test, r.configuration, ResultsTable::number(r.chi), ResultsTable::number(r.gap, 4),
+           std::to_string(r.degree), ResultsTable::number(r.mesh_size), r.formula, r.quantity,
+           std::to_string(r.dofs), std::to_string(r.cells), ResultsTable::number(r.computed, 10),
+           ResultsTable::number(r.reference, 10), ResultsTable::number(r.error, 3),
+           ResultsTable::number(r.wall_time, 3), quick ? "1" : "0"});
+    table.write(directory, "FE magnetic forces (fem/) against references",
+                std::string("./magchain verify fem-forces") + (quick ? " --quick" : ""),
+                "Forces in units of mu0 H0^2 a (per unit depth); relative error |F - F_ref| / "
+                "|F_ref| (max over cylinders), for zero references the absolute value. "
+                "Pair/triple references: Rayleigh multipole solution "
+                "(verification/reference/multipole.h); chain9: a fine Q3 FE solution (cylinder "
+                "mesh size a/10, 6 cells per gap). Wall times on this machine (2 cores, shared), "
+                "one thread, including mesh generation unless the configuration says `reused`.");
   }
 
 private:
@@ -268,7 +261,7 @@ int run_fem_forces(const verification::StudyOptions& study) {
     t.add(row);
     for (const auto formula : {0, 1}) {
       const auto& l = formula == 0 ? r.volume_loads[0] : r.surface_loads[0];
-      Row f{"single",        "zero force", chi, 0, 2, 0.2, formula == 0 ? "volume" : "surface",
+      Row f{"single",           "zero force", chi, 0, 2, 0.2, formula == 0 ? "volume" : "surface",
             "norm F (absolute)"};
       f.computed = std::hypot(l.force_x, l.force_y) / (mu0 * H0 * H0 * a);
       f.reference = 0;
@@ -349,8 +342,7 @@ int run_fem_forces(const verification::StudyOptions& study) {
   }
 
   const std::string name = "fem-forces";
-  t.write(study.results_directory, name,
-          std::string("./magchain verify fem-forces") + (quick ? " --quick" : ""));
+  t.write(study.results_directory, name, quick);
   std::cerr << "wrote " << study.results_directory << "/" << name << ".{csv,md}\n";
   return 0;
 }
