@@ -4,6 +4,7 @@
 #include "wall_boundary.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -42,6 +43,12 @@ double WCSPHSolver::stable_time_step(double cfl, double viscous_factor) const {
   if (rates_.max_acceleration > 0)
     dt = std::min(dt, 0.25 * std::sqrt(h / rates_.max_acceleration));
   return dt;
+}
+
+double WCSPHSolver::force_time_step() const {
+  if (!(rates_.max_acceleration > 0))
+    return std::numeric_limits<double>::infinity();
+  return 0.25 * std::sqrt(geometry_.smoothing_length / rates_.max_acceleration);
 }
 
 void WCSPHSolver::sort_particles() {

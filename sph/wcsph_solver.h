@@ -67,6 +67,8 @@ public:
   std::size_t fluid_count() const { return fluid_count_; }
   /// Largest stable time step: acoustic CFL, viscous and force conditions.
   double stable_time_step(double cfl, double viscous_factor) const;
+  /// The force condition alone, dt <= 0.25 sqrt(h / |a|max) (infinite before any rates).
+  double force_time_step() const;
 
 private:
   void sort_particles();

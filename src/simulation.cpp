@@ -146,6 +146,15 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       dealii::TimerOutput::Scope scope(timer, "SPH fluid: rates");
       problem = solver.evaluate(motions);
     }
+    if (problem.ok && solver.force_time_step() < 0.5 * dt) {
+      // The accelerations have grown until the constant step violates the force
+      // condition dt <= 0.25 sqrt(h/|a|): the run is blowing up.
+      std::ostringstream message;
+      message << "time step collapse: the force condition needs dt <= " << solver.force_time_step()
+              << " s, the run uses " << dt
+              << " s (max |a| = " << solver.last_rates().max_acceleration << " m/s^2)";
+      problem = {false, message.str()};
+    }
     if (problem.ok) {
       // Observers at t_n (the state the rates were evaluated at).
       double sigma_bottom, sigma_top;
