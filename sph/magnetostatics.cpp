@@ -197,8 +197,8 @@ const MagnetostaticSolution& MagnetostaticSolver::solve() {
 }
 
 template <typename KernelType>
-bool MagnetostaticSolver::fit_field(const KernelType& kernel, double x, double y, double& hx,
-                                    double& hy) const {
+bool MagnetostaticSolver::fit_field(const KernelType& kernel, double x, double y,
+                                    std::int32_t region, double& hx, double& hy) const {
   // (M4): minimise sum_j w_j (H_j - c - g . d_j)^2, d_j = (r_j - r) / h, w_j = V_j W(|r_j - r|)
   x -= options_.length * std::floor(x / options_.length);
   Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
@@ -207,7 +207,7 @@ bool MagnetostaticSolver::fit_field(const KernelType& kernel, double x, double y
   cells_.for_each_neighbour(x, y, cells_.cell_of(x, y), kernel.support_squared, p_.x.data(),
                             p_.y.data(), no_particle,
                             [&](std::uint32_t j, double dx, double dy, double r2) {
-                              if (p_.region[j] != 0 || p_.dirichlet[j])
+                              if (p_.region[j] != region || p_.dirichlet[j])
                                 return;
                               const double w = p_.volume[j] * kernel.value(std::sqrt(r2));
                               const Eigen::Vector3d basis(1.0, -dx * inv_h, -dy * inv_h);
@@ -234,21 +234,22 @@ bool MagnetostaticSolver::fluid_field_at(double x, double y, double& hx, double&
   if (hx_.empty())
     throw std::logic_error("MagnetostaticSolver: fluid_field_at before solve");
   return with_kernel(options_.kernel, options_.smoothing_length,
-                     [&](const auto& kernel) { return fit_field(kernel, x, y, hx, hy); });
+                     [&](const auto& kernel) { return fit_field(kernel, x, y, 0, hx, hy); });
 }
 
-std::vector<CylinderMaxwellLoad>
-MagnetostaticSolver::cylinder_loads(const std::vector<std::array<double, 2>>& centers,
-                                    double radius, double mu0, double wall_bottom, double wall_top,
-                                    int ring_points, double ring_offset) const {
+std::vector<CylinderMaxwellLoad> MagnetostaticSolver::cylinder_loads(
+    const std::vector<std::array<double, 2>>& centers, double radius, double mu0,
+    const std::vector<double>& relative_permeability, double wall_bottom, double wall_top,
+    int ring_points, double ring_offset) const {
   if (ring_points < 8)
     throw std::invalid_argument("MagnetostaticSolver: fewer than 8 ring points");
   std::vector<CylinderMaxwellLoad> loads(centers.size());
   const double length = options_.length;
-  const double offset = ring_offset > 0
-                            ? ring_offset
-                            : 2.0 * (options_.kernel == Kernel::quintic_spline ? 3.0 : 2.0) *
-                                  options_.smoothing_length;
+  if (relative_permeability.size() != centers.size())
+    throw std::invalid_argument("MagnetostaticSolver: one permeability per cylinder needed");
+  const double support =
+      (options_.kernel == Kernel::quintic_spline ? 3.0 : 2.0) * options_.smoothing_length;
+  const double offset = ring_offset > 0 ? ring_offset : 2.0 * support;
   for (std::size_t k = 0; k < centers.size(); ++k) {
     const double cx = centers[k][0], cy = centers[k][1];
     // delta of (M3): twice the kernel support, at most half the gap to the nearest surface
@@ -263,6 +264,11 @@ MagnetostaticSolver::cylinder_loads(const std::vector<std::array<double, 2>>& ce
     }
     if (gap <= 0)
       throw std::invalid_argument("MagnetostaticSolver: overlapping cylinders or walls");
+    if (0.5 * gap < support) { // no clean fluid ring fits: (M5)
+      loads[k] =
+          surface_load_from_interior(k, cx, cy, radius, relative_permeability[k], mu0, ring_points);
+      continue;
+    }
     const double ring = radius + std::min(offset, 0.5 * gap);
     const double ds = 2.0 * M_PI * ring / ring_points;
     CylinderMaxwellLoad& load = loads[k];
@@ -283,6 +289,39 @@ MagnetostaticSolver::cylinder_loads(const std::vector<std::array<double, 2>>& ce
     }
   }
   return loads;
+}
+
+CylinderMaxwellLoad MagnetostaticSolver::surface_load_from_interior(std::size_t k, double cx,
+                                                                    double cy, double radius,
+                                                                    double beta, double mu0,
+                                                                    int ring_points) const {
+  // (M5): exterior field on |r - c| = a from the interior MLS fit (cylinder k's particles)
+  CylinderMaxwellLoad load;
+  load.ring_radius = radius;
+  load.from_interior = true;
+  const double ds = 2.0 * M_PI * radius / ring_points;
+  for (int q = 0; q < ring_points; ++q) {
+    const double theta = 2.0 * M_PI * q / ring_points;
+    const double nx = std::cos(theta), ny = std::sin(theta);
+    double hx = 0, hy = 0;
+    const bool ok =
+        with_kernel(options_.kernel, options_.smoothing_length, [&](const auto& kernel) {
+          return fit_field(kernel, cx + radius * nx, cy + radius * ny,
+                           static_cast<std::int32_t>(k + 1), hx, hy);
+        });
+    if (!ok)
+      throw std::runtime_error("MagnetostaticSolver: a surface point has no particle of its "
+                               "cylinder within the kernel support");
+    const double ht = -hx * ny + hy * nx;         // tangential: continuous
+    const double hn = beta * (hx * nx + hy * ny); // normal: mu H_n continuous
+    const double ox = hn * nx - ht * ny, oy = hn * ny + ht * nx;
+    const double h2 = ox * ox + oy * oy;
+    const double tx = mu0 * (ox * hn - 0.5 * h2 * nx), ty = mu0 * (oy * hn - 0.5 * h2 * ny);
+    load.force_x += tx * ds;
+    load.force_y += ty * ds;
+    load.torque_z += radius * (nx * ty - ny * tx) * ds;
+  }
+  return load;
 }
 
 } // namespace magchain::sph

@@ -24,6 +24,14 @@
 // accurate for a smooth periodic integrand). H on the circle is the linear moving-least-
 // squares fit (kernel weights) of the particle fields H_j of fluid particles only     (M4)
 // (region 0, not Dirichlet); it falls back to the Shepard average where the fit is singular.
+// Where no such ring fits (half the gap to a neighbour or wall below one kernel support, e.g.
+// the paper's chains at gap dp), the exterior field is taken on the surface |r - c| = a from
+// the linear MLS fit of the cylinder's own particle fields H_in and the interface conditions
+//   H_t,out = H_t,in,  H_n,out = beta H_n,in  (beta = 1 + chi),                       (M5)
+// and T(H_out) n is integrated on |r - c| = a. (M5) is worse than (M3) where (M3) fits (for a
+// pair at gap a it scatters by up to 2.5x with a/dp: the staircase surface is not |r - c| = a)
+// but far better in the chain (paper's N = 9 chain, chi = 1, a/dp = 18.75: 3 % against the
+// FE force on the end cylinder, where a ring at half the gap gave 180 %).
 #pragma once
 
 #include "cell_list.h"
@@ -67,7 +75,8 @@ struct MagnetostaticSolution {
 
 struct CylinderMaxwellLoad {
   double force_x = 0, force_y = 0, torque_z = 0; // per unit depth
-  double ring_radius = 0;                        // a + delta of (M3) [m]
+  double ring_radius = 0;                        // a + delta of (M3), a for (M5) [m]
+  bool from_interior = false;                    // (M5) used (no fluid ring fits)
 };
 
 /// Solves (M1) and evaluates (M2) on a fixed particle set; then loads (M3, M4).
@@ -84,16 +93,19 @@ public:
   /// Maxwell-stress loads (M3) on cylinders of `radius` at `centers` in a fluid of `mu0`;
   /// walls at y = wall_bottom, wall_top bound the ring radius as well; delta = ring_offset
   /// [m] (0: twice the kernel support) unless half the gap is smaller.
-  std::vector<CylinderMaxwellLoad> cylinder_loads(const std::vector<std::array<double, 2>>& centers,
-                                                  double radius, double mu0, double wall_bottom,
-                                                  double wall_top, int ring_points = 360,
-                                                  double ring_offset = 0) const;
+  std::vector<CylinderMaxwellLoad>
+  cylinder_loads(const std::vector<std::array<double, 2>>& centers, double radius, double mu0,
+                 const std::vector<double>& relative_permeability, double wall_bottom,
+                 double wall_top, int ring_points = 360, double ring_offset = 0) const;
 
 private:
   template <typename KernelType> void assemble_and_solve(const KernelType& kernel);
   template <typename KernelType> void particle_fields(const KernelType& kernel);
+  CylinderMaxwellLoad surface_load_from_interior(std::size_t k, double cx, double cy, double radius,
+                                                 double beta, double mu0, int ring_points) const;
   template <typename KernelType>
-  bool fit_field(const KernelType& kernel, double x, double y, double& hx, double& hy) const;
+  bool fit_field(const KernelType& kernel, double x, double y, std::int32_t region, double& hx,
+                 double& hy) const;
 
   MagnetostaticOptions options_;
   MagnetostaticParticles p_;         // in cell-list order

@@ -75,7 +75,10 @@ MagneticForceReport SPHMagneticSolver::compute(const std::vector<std::array<doub
   try {
     sph::MagnetostaticSolver solver(mp, options);
     const sph::MagnetostaticSolution& s = solver.solve();
-    loads = solver.cylinder_loads(centers, a, mu0, 0.0, scene.domain.height, 360);
+    std::vector<double> beta;
+    for (std::size_t k = 0; k < centers.size(); ++k)
+      beta.push_back(1.0 + scene.particles.susceptibility[k]);
+    loads = solver.cylinder_loads(centers, a, mu0, beta, 0.0, scene.domain.height, 360);
     iterations = s.iterations;
     symmetry_defect = s.symmetry_defect;
     field.x = mp.x;
@@ -97,14 +100,18 @@ MagneticForceReport SPHMagneticSolver::compute(const std::vector<std::array<doub
         << std::setprecision(3) << s.residual << "; wall time " << report.wall_time_s
         << " s: assembly " << s.assembly_time << " solve " << s.solve_time << " gradient "
         << s.gradient_time << "\n";
-    if (!loads.empty()) {
-      double smallest = loads.front().ring_radius;
-      for (const auto& l : loads)
-        smallest = std::min(smallest, l.ring_radius);
-      err << "sph: Maxwell stress on circles of radius a + " << std::setprecision(3)
-          << (smallest - a) / dp << " dp (smallest) to a + " << 2 * support / dp
-          << " dp (twice the kernel support), 360 points\n";
+    std::size_t interior = 0;
+    double smallest = 0;
+    for (const auto& l : loads) {
+      interior += l.from_interior;
+      if (!l.from_interior && (smallest == 0 || l.ring_radius < smallest))
+        smallest = l.ring_radius;
     }
+    if (!loads.empty())
+      err << "sph: Maxwell stress (360 points): " << loads.size() - interior
+          << " cylinders on fluid circles (smallest a + " << std::setprecision(3)
+          << (smallest > 0 ? (smallest - a) / dp : 0.0) << " dp), " << interior
+          << " on the surface from the interior field (gap below two kernel supports)\n";
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("Particles/centers: ") + e.what());
   }

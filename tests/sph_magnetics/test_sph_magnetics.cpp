@@ -211,6 +211,31 @@ TEST(SPHMagnetostatics, PairForceConvergesToFE) {
   EXPECT_LT(errors[1], 0.5 * errors[0]);
 }
 
+// The paper's N = 9 chain (gap dp at a/dp = 18.75, chi = 1): no fluid ring fits in the gaps,
+// the forces come from the interior field and the interface conditions (M5). Against the FE
+// forces (Q2) of the same channel: max_i |F_i - F_i^FE| / max_i |F_i^FE| measured 2.9 %
+// (against Q3); the chain is symmetric about its middle, so F_1 = -F_9 to solver tolerance.
+TEST(SPHMagnetostatics, PaperChainAgainstFE) {
+  Scene scene = read_scene(std::string(MAGCHAIN_SOURCE_DIR) + "/cases/forces_chain9.prm",
+                           {"Particles/susceptibility=1", "SPH/particles per radius=18.75"});
+  const auto fe =
+      create_magnetic_solver(MagneticSolverKind::fe, scene)->compute(scene.particles.centers).loads;
+  SPHMagneticSolver solver(scene);
+  const auto sph = solver.compute(scene.particles.centers).loads;
+  ASSERT_EQ(sph.size(), 9u);
+  double scale = 0, error = 0;
+  for (std::size_t i = 0; i < fe.size(); ++i) {
+    scale = std::max(scale, std::hypot(fe[i].force_x, fe[i].force_y));
+    error =
+        std::max(error, std::hypot(sph[i].force_x - fe[i].force_x, sph[i].force_y - fe[i].force_y));
+  }
+  std::cout << "chain9, chi = 1, a/dp = 18.75: F_y(1) = " << sph[0].force_y << " N/m, FE "
+            << fe[0].force_y << ", max relative error " << error / scale << "\n";
+  EXPECT_GT(fe[0].force_y, 0.0); // the end cylinders are pulled into the chain
+  EXPECT_LT(error / scale, 0.08);
+  EXPECT_NEAR(sph[0].force_y, -sph[8].force_y, 1e-6 * scale);
+}
+
 TEST(SPHMagnetostatics, FreeSpaceIsRejected) {
   Scene scene = channel_scene(0.01, 0.025, "0.005,0.0125", 1.0, 6.0);
   scene.domain.type = DomainType::free_space;

@@ -98,13 +98,16 @@ const StudyRegistration registration(
                 "SPH magnetic forces against fine FE (N = 9 chain and a pair in the channel)",
                 std::string("./magchain verify sph-vs-fe") + (options.quick ? " --quick" : ""),
                 "SPH: Morris/Cleary-Monaghan Laplacian with harmonic-mean permeability, CG "
-                "(diagonal, rel. tol. 1e-10), renormalised gradient, Maxwell stress on a circle "
+                "(diagonal, rel. tol. 1e-10), renormalised gradient; Maxwell stress on a circle "
                 "of radius a + min(2 kernel supports, half the gap) from a linear MLS fit of the "
-                "fluid-particle field (sph/magnetostatics.h); Wendland C2, h = 1.3 dp. "
+                "fluid-particle field where half the gap exceeds one kernel support (the pair), "
+                "else on the surface r = a from the MLS fit of the cylinder's own particle "
+                "field and the interface conditions (the chain; sph/magnetostatics.h, M3-M5); "
+                "Wendland C2, h = 1.3 dp. "
                 "Reference: deal.II FE, Q3, cylinder mesh size a/10, 6 cells per gap, volume "
                 "force formula. Relative error: max_i |F_i - F_i^FE| / max_i |F_i^FE|. In the "
-                "chain the gap is a/18.75 at every a/dp, so the ring lies half a gap (0.16 .. "
-                "0.5 dp) off the surface. H0 = 1000 A/m, a = 1.25 mm, L = 10 mm, H = 25 mm. Wall "
+                "chain the gap is a/18.75 at every a/dp (dp/3 at a/dp = 6: no fluid particle in "
+                "it). H0 = 1000 A/m, a = 1.25 mm, L = 10 mm, H = 25 mm. Wall "
                 "times on a shared 2-core machine (SPH: lattice + assembly + CG + forces; FE: "
                 "mesh + solve + forces).");
           }
