@@ -107,11 +107,17 @@ MagneticForceReport SPHMagneticSolver::compute(const std::vector<std::array<doub
       if (!l.from_interior && (smallest == 0 || l.ring_radius < smallest))
         smallest = l.ring_radius;
     }
-    if (!loads.empty())
+    if (!loads.empty()) {
       err << "sph: Maxwell stress (360 points): " << loads.size() - interior
-          << " cylinders on fluid circles (smallest a + " << std::setprecision(3)
-          << (smallest > 0 ? (smallest - a) / dp : 0.0) << " dp), " << interior
+          << " cylinders on fluid circles";
+      if (smallest > 0)
+        err << " (smallest a + " << std::setprecision(3) << (smallest - a) / dp << " dp)";
+      err << ", " << interior
           << " on the surface from the interior field (gap below two kernel supports)\n";
+    }
+    report.method = interior == 0              ? "sph-ring"
+                    : interior == loads.size() ? "sph-surface"
+                                               : "sph-ring+surface";
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("Particles/centers: ") + e.what());
   }
