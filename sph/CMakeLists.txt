@@ -7,4 +7,10 @@ target_link_libraries(magchain_sph PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_compile_options(magchain_sph PRIVATE ${MAGCHAIN_FAST_FLAGS})
 if(MAGCHAIN_NATIVE)
   target_compile_options(magchain_sph PRIVATE -march=native)
+  # With AVX Eigen would align heap blocks to 32/64 bytes in its inline allocators, while
+  # the rest of the program (built for the baseline x86-64) uses 16: the two inline
+  # definitions must agree (one-definition rule), or memory allocated by one is freed by
+  # the other. Keep Eigen's baseline alignment in sph/.
+  target_compile_definitions(magchain_sph PRIVATE EIGEN_MAX_ALIGN_BYTES=16
+                                                  EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 endif()

@@ -1,10 +1,6 @@
 #include "magnetostatics.h"
 
-// This library is compiled with -march=native (AVX: Eigen would align heap blocks to 32 bytes
-// with its own malloc wrapper) while other Eigen users in the program are not; the inline
-// Eigen allocators of both must agree, so keep Eigen's default 16-byte alignment here.
-#define EIGEN_MAX_ALIGN_BYTES 16
-#define EIGEN_MAX_STATIC_ALIGN_BYTES 16
+// Eigen's alignment is pinned to 16 bytes for all of sph/ (sph/CMakeLists.txt).
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
