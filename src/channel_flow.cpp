@@ -67,8 +67,7 @@ ChannelFlow build_channel_flow(const Scene& scene) {
   const double h = flow.smoothing_length;
   const double nu = scene.kinematic_viscosity();
   double dt = scene.sph.cfl_number * h / (flow.speed_of_sound + flow.walls.wall_speed);
-  if (scene.sph.viscosity == ViscosityTreatment::explicit_)
-    dt = std::min(dt, scene.sph.viscous_time_step_factor * h * h / nu);
+  dt = std::min(dt, scene.sph.viscous_time_step_factor * h * h / nu);
   if (scene.flow.mode == FlowMode::saos) {
     // A whole number of steps per period keeps the sampling phase-locked.
     const double period = 2.0 * M_PI / scene.flow.angular_frequency;

@@ -202,8 +202,6 @@ Scene parse_scene(ParameterHandler& prm) {
   scene.sph.cfl_number = quantity(prm, "SPH", "CFL number", Dimension::dimensionless);
   scene.sph.viscous_time_step_factor =
       quantity(prm, "SPH", "viscous time step factor", Dimension::dimensionless);
-  scene.sph.viscosity = prm.get("viscosity") == "implicit" ? ViscosityTreatment::implicit_
-                                                           : ViscosityTreatment::explicit_;
   scene.sph.corrected_viscosity = prm.get("viscous operator") == "corrected morris";
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
   prm.leave_subsection();
@@ -391,8 +389,6 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "Background pressure as a fraction of rho0 c^2 (against tensile instability)");
   prm.declare_entry("CFL number", "0.25", Anything(), "dt <= CFL h / (c + |v|max)");
   prm.declare_entry("viscous time step factor", "0.125", Anything(), "dt <= factor h^2 / nu");
-  prm.declare_entry("viscosity", "explicit", Selection("explicit|implicit"),
-                    "Time integration of the viscous term");
   prm.declare_entry("viscous operator", "corrected morris", Selection("corrected morris|morris"),
                     "morris: Morris et al. (1997); corrected morris: scaled by the discrete "
                     "second moment of the kernel (exact flux for linear velocity fields)");

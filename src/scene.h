@@ -22,7 +22,6 @@ enum class FlowMode { saos, steady, rest };
 enum class InitialVelocity { rest, linear_shear };
 enum class MagneticSolverKind { fe, sph, none };
 enum class KernelKind { wendland_c2, quintic_spline };
-enum class ViscosityTreatment { explicit_, implicit_ };
 
 struct DomainSettings {
   DomainType type = DomainType::channel;
@@ -70,7 +69,6 @@ struct SPHSettings {
   double background_pressure = 0.0; // p_b as a fraction of rho c^2
   double cfl_number = 0.25;
   double viscous_time_step_factor = 0.125; // dt <= factor h^2 / nu
-  ViscosityTreatment viscosity = ViscosityTreatment::explicit_;
   bool corrected_viscosity = true; // second-moment corrected Morris operator
   int threads = 0;                 // 0 = all cores
 };

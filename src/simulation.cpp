@@ -68,8 +68,6 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   if (scene.particles.count() > 0)
     throw InputError("Particles/centers: suspended cylinders need the rigid-body coupling, which "
                      "this build does not have yet; use `magchain forces` for their magnetics");
-  if (scene.sph.viscosity == ViscosityTreatment::implicit_)
-    throw InputError("SPH/viscosity = implicit is not available in this build (use explicit)");
   if (scene.sph.threads > 0)
     omp_set_num_threads(scene.sph.threads);
 
