@@ -126,6 +126,14 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   const long steps_per_bin = std::max(1L, std::lround(bin_duration / dt));
   double bin_time = 0, bin_bottom = 0, bin_top = 0;
   long bin_count = 0;
+  // The stress rows are reserved up front: no reallocation inside the step loop.
+  const std::size_t expected_rows = static_cast<std::size_t>(total_steps / steps_per_bin) + 2;
+  for (auto* column :
+       {&result.time, &result.strain, &result.strain_rate, &result.sigma_bottom, &result.sigma_top})
+    column->reserve(expected_rows);
+  std::vector<double> mean_stress; // steady: mean of both walls per row
+  if (scene.flow.mode == FlowMode::steady)
+    mean_stress.reserve(expected_rows);
   const long steps_per_snapshot =
       scene.output.snapshot_interval > 0
           ? std::max(1L, std::lround(scene.output.snapshot_interval / dt))
@@ -174,10 +182,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         bin_time = bin_bottom = bin_top = 0;
         bin_count = 0;
         if (scene.flow.mode == FlowMode::steady) {
-          std::vector<double> mean(result.sigma_bottom.size());
-          for (std::size_t k = 0; k < mean.size(); ++k)
-            mean[k] = 0.5 * (result.sigma_bottom[k] + result.sigma_top[k]);
-          result.steady = steady_shear(result.strain, mean, scene.flow.shear_rate_amplitude,
+          mean_stress.push_back(0.5 * (result.sigma_bottom.back() + result.sigma_top.back()));
+          result.steady = steady_shear(result.strain, mean_stress, scene.flow.shear_rate_amplitude,
                                        scene.fluid.viscosity, scene.rheology.steady_window_strain,
                                        scene.rheology.steady_tolerance);
         }

@@ -5,8 +5,6 @@
 #include <cctype>
 #include <cmath>
 #include <map>
-#include <sstream>
-#include <vector>
 
 namespace magchain {
 

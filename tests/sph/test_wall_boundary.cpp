@@ -30,6 +30,17 @@ Box make_box(int wall_layers = 3) {
   return box;
 }
 
+// A cell list for the box, with its particles permuted into the list's order.
+CellList sort_into_cells(Box& box, double support) {
+  CellList cells;
+  cells.setup(box.length, box.info.y_min, box.info.y_max, support);
+  std::vector<std::uint32_t> order;
+  cells.build(box.particles.x, box.particles.y, order);
+  ParticleArrays scratch;
+  box.particles.permute(order, scratch);
+  return cells;
+}
+
 // Fluid with jittered positions, random velocities and densities between walls at rest.
 WCSPHSolver disordered_solver(unsigned seed, double jitter_fraction, double viscosity,
                               double speed_of_sound) {
@@ -83,12 +94,7 @@ TEST(WallBoundary, HydrostaticPressureExtrapolationIsExact) {
   ParticleArrays& p = box.particles;
   const double g = 9.81, rho0 = 1000;
   const WendlandC2 kernel(1.3 * box.spacing);
-  CellList cells;
-  cells.setup(box.length, box.info.y_min, box.info.y_max, kernel.support);
-  std::vector<std::uint32_t> order;
-  cells.build(p.x, p.y, order);
-  ParticleArrays scratch;
-  p.permute(order, scratch);
+  const CellList cells = sort_into_cells(box, kernel.support);
   const LinearEquationOfState eos{rho0, 10.0, 0.0};
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.pressure[i] = rho0 * g * (box.height - p.y[i]);
@@ -99,9 +105,7 @@ TEST(WallBoundary, HydrostaticPressureExtrapolationIsExact) {
   extrapolate_boundary_state(p, cells, kernel, eos, motions, 0.0, -g);
   int checked = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.is_fluid(i) || p.y[i] < -2.6 * 1.3 * box.spacing + 0.0)
-      continue;
-    if (p.body[i] != 0 || p.y[i] < -2.0 * box.spacing)
+    if (p.is_fluid(i) || p.body[i] != 0 || p.y[i] < -2.0 * box.spacing)
       continue; // the two wall rows with fluid within the support
     EXPECT_NEAR(p.pressure[i], rho0 * g * (box.height - p.y[i]), 1e-9 * rho0 * g * box.height);
     ++checked;
@@ -114,12 +118,7 @@ TEST(WallBoundary, NoSlipVelocityMirrorsTheFluid) {
   Box box = make_box();
   ParticleArrays& p = box.particles;
   const WendlandC2 kernel(1.3 * box.spacing);
-  CellList cells;
-  cells.setup(box.length, box.info.y_min, box.info.y_max, kernel.support);
-  std::vector<std::uint32_t> order;
-  cells.build(p.x, p.y, order);
-  ParticleArrays scratch;
-  p.permute(order, scratch);
+  const CellList cells = sort_into_cells(box, kernel.support);
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.velocity_x[i] = 0.3;
     p.velocity_y[i] = -0.1;
