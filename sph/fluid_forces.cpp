@@ -28,8 +28,11 @@ void sum_thread_loads(const std::vector<BodyLoad>& scratch, int threads,
 template <typename Kernel>
 FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
                                      const ViscousModel& viscous, double body_force_x,
-                                     double body_force_y) {
+                                     double body_force_y, const TransportVelocity& transport) {
   const std::size_t n = p.size();
+  const double* sx = p.shift_vx.data(); // dv~ (zero for boundary particles)
+  const double* sy = p.shift_vy.data();
+  const double* density = p.density.data();
   const double* x = p.x.data();
   const double* y = p.y.data();
   const double* volume = p.current_volume.data();
@@ -54,14 +57,16 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
     if (!p.is_fluid(i)) {
       p.ax[i] = p.ay[i] = p.drho_dt[i] = 0.0;
       p.inverse_viscous_moment_next[i] = 0.0;
+      p.transport_ax[i] = p.transport_ay[i] = 0.0;
       continue;
     }
     const double xi = x[i], yi = y[i];
+    const double sx_i = sx[i], sy_i = sy[i], rho_i_now = density[i];
     const double p_i = pressure[i];
     const double ux_i = ux[i], uy_i = uy[i];
     const double wx_i = wx[i], wy_i = wy[i];
     const double kappa_i = corrected ? kappa[i] : 1.0;
-    double ax = 0, ay = 0, div = 0, moment_sum = 0;
+    double ax = 0, ay = 0, div = 0, moment_sum = 0, background_x = 0, background_y = 0;
     const std::uint32_t cell = cells.cell_of_particle(i);
     const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
     for (int k = 0; k < cells.neighbour_span_count(cell); ++k) {
@@ -69,7 +74,7 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
       const std::uint32_t jend = cells.span_end(spans[k]);
       // Branch-free pair loop over a contiguous span: particles beyond the support get
       // f = 0, and j = i adds nothing (dx = dy = r = 0), so the loop vectorises.
-#pragma omp simd simdlen(4) reduction(+ : ax, ay, div, moment_sum)
+#pragma omp simd simdlen(4) reduction(+ : ax, ay, div, moment_sum, background_x, background_y)
       for (std::uint32_t j = cells.span_begin(spans[k]); j < jend; ++j) {
         const double dx = xs - x[j];
         const double dy = yi - y[j];
@@ -77,19 +82,34 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
         const double f =
             r2 < support_squared ? kernel.gradient_factor_branchless(std::sqrt(r2)) : 0.0;
         const double v_j = volume[j];
-        // continuity: V_j (v_i - v_j) . grad W, grad W = (dx, dy) f
-        div += v_j * ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f;
+        // continuity: V_j (v_i - v_j) . grad W, grad W = (dx, dy) f, plus the convective
+        // term of the motion with v~: dv~_i . grad rho_i / rho_i, grad rho = sum V_j (rho_j -
+        // rho_i) grad W
+        div += v_j * ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f +
+               v_j * (density[j] - rho_i_now) / rho_i_now * (sx_i * dx + sy_i * dy) * f;
+        // (A_i + A_j) . grad W with A = rho v (x) dv~
+        const double shift_i = rho_i_now * (sx_i * dx + sy_i * dy) * f;
+        const double shift_j = density[j] * (sx[j] * dx + sy[j] * dy) * f;
+        background_x += v_j * dx * f;
+        background_y += v_j * dy * f;
         // pressure and Morris viscosity, both times V_j / rho_i (applied after the loop)
         const double pressure_term = -(p_i + pressure[j]) * f;
         const double g = r2 * f / (r2 + regularisation); // r.grad W / (r^2 + 0.01 h^2)
         moment_sum += v_j * r2 * g;
         const double kappa_j = corrected ? (kappa[j] > 0.0 ? kappa[j] : kappa_i) : 1.0;
         const double viscous_term = two_eta * g * 0.5 * (kappa_i + kappa_j);
-        ax += v_j * (pressure_term * dx + viscous_term * (wx_i - wx[j]));
-        ay += v_j * (pressure_term * dy + viscous_term * (wy_i - wy[j]));
+        ax += v_j * (pressure_term * dx + viscous_term * (wx_i - wx[j]) + ux_i * shift_i +
+                     ux[j] * shift_j);
+        ay += v_j * (pressure_term * dy + viscous_term * (wy_i - wy[j]) + uy_i * shift_i +
+                     uy[j] * shift_j);
       }
     }
     const double rho_i = p.density[i];
+    // b_i = -(2 p_t / rho_i) sum_j V_j grad W
+    p.transport_ax[i] =
+        transport.enabled() ? -2.0 * transport.background_pressure * background_x / rho_i : 0.0;
+    p.transport_ay[i] =
+        transport.enabled() ? -2.0 * transport.background_pressure * background_y / rho_i : 0.0;
     ax = ax / rho_i + body_force_x;
     ay = ay / rho_i + body_force_y;
     p.ax[i] = ax;
@@ -121,7 +141,8 @@ FluidRateSummary compute_fluid_rates(ParticleArrays& p, const CellList& cells, c
 template <typename Kernel>
 void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, const Kernel& kernel,
                             const ViscousModel& viscous, const std::vector<RigidMotion>& motions,
-                            std::vector<BodyLoad>& loads, std::vector<BodyLoad>& scratch) {
+                            std::vector<BodyLoad>& loads, std::vector<BodyLoad>& scratch,
+                            const TransportVelocity&) {
   const std::size_t n = p.size();
   const std::size_t bodies = loads.size();
   const int threads = omp_get_max_threads();
@@ -155,11 +176,16 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
             const double pressure_term = -(p.pressure[i] + p_j) * f;
             const double correction = viscous.corrected ? p.inverse_viscous_moment[i] : 1.0;
             const double viscous_term = two_eta * r2 * f / (r2 + regularisation) * correction;
-            // m_i a_i(from j) = common * (pressure_term * (-dx) + viscous_term * (w_i - w_j))
+            // A_i . grad_i W_ij (A_j = 0 on a boundary particle), zero without dv~
+            const double shift_i = -p.density[i] * (p.shift_vx[i] * dx + p.shift_vy[i] * dy) * f;
+            // m_i a_i(from j) = common * (pressure_term * (-dx) + viscous_term * (w_i - w_j)
+            //                             + v_i shift_i)
             const double pair_fx =
-                -common * (-pressure_term * dx + viscous_term * (p.viscous_vx[i] - wx_j));
+                -common * (-pressure_term * dx + viscous_term * (p.viscous_vx[i] - wx_j) +
+                           p.velocity_x[i] * shift_i);
             const double pair_fy =
-                -common * (-pressure_term * dy + viscous_term * (p.viscous_vy[i] - wy_j));
+                -common * (-pressure_term * dy + viscous_term * (p.viscous_vy[i] - wy_j) +
+                           p.velocity_y[i] * shift_i);
             fx += pair_fx;
             fy += pair_fy;
             lever += -dx * pair_fy + dy * pair_fx; // (r_i - r_j) x F_j
@@ -177,12 +203,12 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
   sum_thread_loads(scratch, threads, loads);
 }
 
-template <typename Kernel>
-FluidRateSummary
-compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
-                              const ViscousModel& viscous, double body_force_x, double body_force_y,
-                              const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
-                              std::vector<BodyLoad>& scratch) {
+namespace {
+// Pair sums of the symmetric evaluation: force_x/y, continuity_sum, moment_sum, lever_torque
+// and (Transport) the background-pressure sums in transport_ax/y.
+template <bool Transport, typename Kernel>
+void symmetric_pair_sums(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
+                         const ViscousModel& viscous) {
   const std::size_t n = p.size();
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
@@ -199,6 +225,11 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
   double* __restrict continuity = p.continuity_sum.data();
   double* __restrict moment = p.moment_sum.data();
   double* __restrict lever = p.lever_torque.data();
+  const double* __restrict sx = p.shift_vx.data(); // dv~, zero for boundary particles
+  const double* __restrict sy = p.shift_vy.data();
+  const double* __restrict density = p.density.data();
+  double* __restrict background_x = p.transport_ax.data(); // sum V_i V_j grad W (scaled later)
+  double* __restrict background_y = p.transport_ay.data();
   const bool corrected = viscous.corrected;
   const double two_eta = 2.0 * viscous.viscosity;
   const double regularisation = 0.01 * viscous.smoothing_length * viscous.smoothing_length;
@@ -207,7 +238,8 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
 
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t i = 0; i < n; ++i)
-    force_x[i] = force_y[i] = continuity[i] = moment[i] = lever[i] = 0.0;
+    force_x[i] = force_y[i] = continuity[i] = moment[i] = lever[i] = background_x[i] =
+        background_y[i] = 0.0;
 
   // Pairs of cells in rows cy..cy+reach are touched from row cy: strips of `reach`
   // rows, even strips first, then odd ones, never write to the same particle at once.
@@ -225,8 +257,11 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
         const double ux_i = ux[i], uy_i = uy[i];
         const double wx_i = wx[i], wy_i = wy[i];
         const double kappa_i = kappa[i];
+        const double sx_i = Transport ? sx[i] : 0.0, sy_i = Transport ? sy[i] : 0.0;
+        const double rho_i = Transport ? density[i] : 0.0;
         const double fluid_i = kind[i] == 0 ? 1.0 : 0.0;
         double fx_i = 0, fy_i = 0, continuity_i = 0, moment_i = 0, lever_i = 0;
+        double background_x_i = 0, background_y_i = 0;
         const double boundary_i = 1.0 - fluid_i;
         const std::uint32_t cell = cells.cell_of_particle(i);
         const CellList::NeighbourSpan* spans = cells.forward_spans(cell);
@@ -234,7 +269,8 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
           const double xs = xi - spans[k].shift_x;
           const std::uint32_t j_begin = k == 0 ? i + 1 : cells.span_begin(spans[k]);
           const std::uint32_t j_end = cells.span_end(spans[k]);
-#pragma omp simd simdlen(4) reduction(+ : fx_i, fy_i, continuity_i, moment_i, lever_i)
+#pragma omp simd simdlen(4) reduction(+ : fx_i, fy_i, continuity_i, moment_i, lever_i,          \
+                                               background_x_i, background_y_i)
           for (std::uint32_t j = j_begin; j < j_end; ++j) {
             const double dx = xs - x[j];
             const double dy = yi - y[j];
@@ -248,6 +284,13 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
             const double velocity_divergence = ((ux_i - ux[j]) * dx + (uy_i - uy[j]) * dy) * f;
             continuity_i += v_j * velocity_divergence;
             continuity[j] += v_i * velocity_divergence;
+            if constexpr (Transport) {
+              // convective term of the motion with v~: dv~ . grad rho / rho for i and j
+              const double density_difference = density[j] - rho_i;
+              continuity_i += v_j * density_difference / rho_i * (sx_i * dx + sy_i * dy) * f;
+              continuity[j] +=
+                  v_i * density_difference / density[j] * (sx[j] * dx + sy[j] * dy) * f;
+            }
             const double g = r2 * f / (r2 + regularisation); // r.grad W / (r^2 + 0.01 h^2)
             moment_i += v_j * r2 * g;
             moment[j] += v_i * r2 * g;
@@ -260,8 +303,20 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
             const double pressure_term = -(p_i + pressure[j]) * f;
             const double viscous_term = two_eta * g * correction;
             const double pair = v_i * v_j;
-            const double pair_fx = pair * (pressure_term * dx + viscous_term * (wx_i - wx[j]));
-            const double pair_fy = pair * (pressure_term * dy + viscous_term * (wy_i - wy[j]));
+            double pair_fx = pair * (pressure_term * dx + viscous_term * (wx_i - wx[j]));
+            double pair_fy = pair * (pressure_term * dy + viscous_term * (wy_i - wy[j]));
+            if constexpr (Transport) {
+              // V_i V_j (A_i + A_j) . grad W, (A . grad W)_a = rho v_a (dv~ . grad W)
+              const double shift_i = rho_i * (sx_i * dx + sy_i * dy);
+              const double shift_j = density[j] * (sx[j] * dx + sy[j] * dy);
+              pair_fx += pair * f * (ux_i * shift_i + ux[j] * shift_j);
+              pair_fy += pair * f * (uy_i * shift_i + uy[j] * shift_j);
+              // background-pressure sum, antisymmetric like the pressure force
+              background_x_i += pair * f * dx;
+              background_y_i += pair * f * dy;
+              background_x[j] -= pair * f * dx;
+              background_y[j] -= pair * f * dy;
+            }
             fx_i += pair_fx;
             fy_i += pair_fy;
             force_x[j] -= pair_fx;
@@ -279,9 +334,35 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
         continuity[i] += continuity_i;
         moment[i] += moment_i;
         lever[i] += lever_i;
+        background_x[i] += background_x_i;
+        background_y[i] += background_y_i;
       }
     }
   }
+}
+} // namespace
+
+template <typename Kernel>
+FluidRateSummary
+compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
+                              const ViscousModel& viscous, double body_force_x, double body_force_y,
+                              const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
+                              std::vector<BodyLoad>& scratch, const TransportVelocity& transport) {
+  const std::size_t n = p.size();
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict ux = p.velocity_x.data();
+  const double* __restrict uy = p.velocity_y.data();
+  double* __restrict force_x = p.force_x.data();
+  double* __restrict force_y = p.force_y.data();
+  double* __restrict continuity = p.continuity_sum.data();
+  double* __restrict moment = p.moment_sum.data();
+  double* __restrict lever = p.lever_torque.data();
+  const bool parallel = n >= parallel_threshold;
+  if (transport.enabled())
+    symmetric_pair_sums<true>(p, cells, kernel, viscous);
+  else
+    symmetric_pair_sums<false>(p, cells, kernel, viscous);
 
   // Rates of the fluid particles and loads of the bodies.
   const int threads = parallel ? omp_get_max_threads() : 1;
@@ -302,12 +383,17 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
         p.drho_dt[i] = p.density[i] * continuity[i];
         // 1/K_i with K_i = -moment_sum/2 (a particle without neighbours keeps K = 1)
         p.inverse_viscous_moment_next[i] = moment[i] < 0.0 ? -2.0 / moment[i] : 1.0;
+        // b_i = -(2 p_t / m_i) sum_j V_i V_j grad W (the pair sums are in transport_a)
+        const double transport_scale = -2.0 * transport.background_pressure / p.mass[i];
+        p.transport_ax[i] = transport.enabled() ? transport_scale * p.transport_ax[i] : 0.0;
+        p.transport_ay[i] = transport.enabled() ? transport_scale * p.transport_ay[i] : 0.0;
         const double a2 = ax * ax + ay * ay, v2 = ux[i] * ux[i] + uy[i] * uy[i];
         max_a2 = a2 > max_a2 ? a2 : max_a2;
         max_v2 = v2 > max_v2 ? v2 : max_v2;
       } else {
         p.ax[i] = p.ay[i] = p.drho_dt[i] = 0.0;
         p.inverse_viscous_moment_next[i] = 0.0;
+        p.transport_ax[i] = p.transport_ay[i] = 0.0;
         const RigidMotion& m = motions[p.body[i]];
         double rx = x[i] - m.centre_x;
         rx -= length * std::round(rx / length);
@@ -337,13 +423,16 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
 
 #define MAGCHAIN_INSTANTIATE(K)                                                                    \
   template FluidRateSummary compute_fluid_rates<K>(ParticleArrays&, const CellList&, const K&,     \
-                                                   const ViscousModel&, double, double);           \
+                                                   const ViscousModel&, double, double,            \
+                                                   const TransportVelocity&);                      \
   template void compute_boundary_loads<K>(const ParticleArrays&, const CellList&, const K&,        \
                                           const ViscousModel&, const std::vector<RigidMotion>&,    \
-                                          std::vector<BodyLoad>&, std::vector<BodyLoad>&);         \
+                                          std::vector<BodyLoad>&, std::vector<BodyLoad>&,          \
+                                          const TransportVelocity&);                               \
   template FluidRateSummary compute_fluid_rates_symmetric<K>(                                      \
       ParticleArrays&, const CellList&, const K&, const ViscousModel&, double, double,             \
-      const std::vector<RigidMotion>&, std::vector<BodyLoad>&, std::vector<BodyLoad>&);
+      const std::vector<RigidMotion>&, std::vector<BodyLoad>&, std::vector<BodyLoad>&,             \
+      const TransportVelocity&);
 MAGCHAIN_INSTANTIATE(WendlandC2)
 MAGCHAIN_INSTANTIATE(QuinticSpline)
 #undef MAGCHAIN_INSTANTIATE

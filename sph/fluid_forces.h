@@ -16,6 +16,22 @@
 // current positions and used in the next step (positions change by << dp per step).
 // and the reaction of the same pair forces on each boundary particle, summed per body,
 // so that Newton's third law holds exactly between the fluid and every rigid body.
+//
+// Transport-velocity formulation (Adami, Hu & Adams 2013, J. Comput. Phys. 241; optional):
+// fluid particles are advected with v~ = v + dv~, where dv~ = dt/2 b_i comes from a
+// background pressure p_t that acts on the particle positions only,
+//   b_i = -(2 p_t / m_i) sum_j V_i V_j grad_i W_ij           (AHA 2013 eq. 13, V_i = V_j form)
+// which drives the particles towards a uniform distribution without adding a stress to
+// the momentum equation (a background pressure in the equation of state does: p_b times
+// the shear-induced anisotropy of the particle arrangement). The momentum equation in
+// the frame of v~ gains the divergence of A = rho v (x) (v~ - v) (AHA 2013 eq. 9),
+//   a_i += (1/m_i) sum_j V_i V_j (A_i + A_j) . grad_i W_ij,   (A . grad W)_a = rho v_a dv~ . grad W
+// and the density, followed along v~, changes by the convective term as well (ALE form),
+//   d rho_i/dt += dv~_i . grad rho_i,   grad rho_i = sum_j V_j (rho_j - rho_i) grad_i W_ij,
+// so that moving a particle through a uniform density field leaves its density alone
+// (with -rho div v~ instead, the continuity density would remember the disorder the
+// shift removes and its pressure would push the particles back). dv~ is that of the last
+// advance (half a step old at t_n); boundary particles have dv~ = 0.
 #pragma once
 
 #include "cell_list.h"
@@ -33,18 +49,25 @@ struct FluidRateSummary {
   std::size_t first_bad = 0;   // index of a fluid particle with a non-finite rate
 };
 
+struct TransportVelocity {
+  double background_pressure = 0; // p_t [Pa]; 0 = particles move with v (no correction)
+  bool enabled() const { return background_pressure > 0; }
+};
+
 struct ViscousModel {
   double viscosity;        // eta0 [Pa s]
   double smoothing_length; // h, for the 0.01 h^2 regularisation
   bool corrected = true;   // scale by the discrete second moment K (see above)
 };
 
-/// Fills ax, ay, drho_dt and inverse_viscous_moment_next of the fluid particles
-/// (boundary particles: zero). Needs current_volume = m/rho of every particle.
+/// Fills ax, ay, drho_dt, inverse_viscous_moment_next and (with the transport velocity)
+/// transport_ax, transport_ay of the fluid particles (boundary particles: zero). Needs
+/// current_volume = m/rho of every particle.
 template <typename Kernel>
 FluidRateSummary compute_fluid_rates(ParticleArrays& particles, const CellList& cells,
                                      const Kernel& kernel, const ViscousModel& viscous,
-                                     double body_force_x, double body_force_y);
+                                     double body_force_x, double body_force_y,
+                                     const TransportVelocity& transport = {});
 
 /// The same rates and the same body loads as compute_fluid_rates() followed by
 /// compute_boundary_loads(), with every pair evaluated once and applied to both
@@ -58,7 +81,8 @@ FluidRateSummary compute_fluid_rates_symmetric(ParticleArrays& particles, const 
                                                double body_force_x, double body_force_y,
                                                const std::vector<RigidMotion>& motions,
                                                std::vector<BodyLoad>& loads,
-                                               std::vector<BodyLoad>& per_thread_scratch);
+                                               std::vector<BodyLoad>& per_thread_scratch,
+                                               const TransportVelocity& transport = {});
 
 /// Load of the fluid on each body (force and torque about its centre), the exact
 /// reaction of the boundary terms of compute_fluid_rates(). `loads` has one entry per body.
@@ -66,6 +90,7 @@ template <typename Kernel>
 void compute_boundary_loads(const ParticleArrays& particles, const CellList& cells,
                             const Kernel& kernel, const ViscousModel& viscous,
                             const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
-                            std::vector<BodyLoad>& per_thread_scratch);
+                            std::vector<BodyLoad>& per_thread_scratch,
+                            const TransportVelocity& transport = {});
 
 } // namespace magchain::sph

@@ -23,6 +23,10 @@ void ParticleArrays::resize(std::size_t n) {
                   &ay,
                   &drho_dt,
                   &inverse_viscous_moment_next,
+                  &shift_vx,
+                  &shift_vy,
+                  &transport_ax,
+                  &transport_ay,
                   &current_volume,
                   &force_x,
                   &force_y,
@@ -52,7 +56,8 @@ void ParticleArrays::push_back(double px, double py, double pvx, double pvy, dou
   inverse_viscous_moment.push_back(1.0);
   inverse_viscous_moment_next.push_back(1.0);
   current_volume.push_back(pvolume);
-  for (auto* a : {&force_x, &force_y, &continuity_sum, &moment_sum, &lever_torque})
+  for (auto* a : {&force_x, &force_y, &continuity_sum, &moment_sum, &lever_torque, &shift_vx,
+                  &shift_vy, &transport_ax, &transport_ay})
     a->push_back(0.0);
   for (auto* a : {&density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy, &ax, &ay,
                   &drho_dt})
@@ -84,6 +89,8 @@ void ParticleArrays::permute(const std::vector<std::uint32_t>& order, ParticleAr
   permute_array(body, scratch.body, order);
   permute_array(id, scratch.id, order);
   permute_array(inverse_viscous_moment, scratch.inverse_viscous_moment, order);
+  permute_array(shift_vx, scratch.shift_vx, order);
+  permute_array(shift_vy, scratch.shift_vy, order);
   // Leap-frog needs last step's rates: they travel with the particles too.
   permute_array(ax, scratch.ax, order);
   permute_array(ay, scratch.ay, order);

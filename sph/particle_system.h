@@ -22,6 +22,7 @@ struct ParticleArrays {
   std::vector<std::int64_t> id;   // identity, stable under reordering
   std::vector<double>
       inverse_viscous_moment; // 1/K_i of the corrected viscous operator (fluid_forces.h)
+  std::vector<double> shift_vx, shift_vy; // transport-velocity correction v~ - v (fluid_forces.h)
   // Per step, not reordered: the state at the force evaluation time t_n.
   std::vector<double> density;                // rho^n (boundary: extrapolated)
   std::vector<double> velocity_x, velocity_y; // v^n (boundary: rigid-body velocity)
@@ -35,6 +36,7 @@ struct ParticleArrays {
   std::vector<double> continuity_sum;   // sum_j V_j (v_i - v_j) . grad W_ij
   std::vector<double> moment_sum;       // sum_j V_j r_ij^2 G_ij
   std::vector<double> lever_torque;     // boundary: sum over fluid j of (r_j - r_i) x F_i,j
+  std::vector<double> transport_ax, transport_ay; // background-pressure acceleration b_i
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);

@@ -88,14 +88,16 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
                              fluid_.body_force_y);
   const ViscousModel viscous{fluid_.viscosity, geometry_.smoothing_length,
                              fluid_.corrected_viscosity};
+  const TransportVelocity transport{fluid_.transport_pressure};
   if (first_step_ && viscous.corrected) {
     // K_i of the initial positions before the first real evaluation.
     compute_fluid_rates_symmetric(p, cells_, kernel, viscous, fluid_.body_force_x,
-                                  fluid_.body_force_y, motions, loads_, load_scratch_);
+                                  fluid_.body_force_y, motions, loads_, load_scratch_, transport);
     std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
   }
-  rates_ = compute_fluid_rates_symmetric(p, cells_, kernel, viscous, fluid_.body_force_x,
-                                         fluid_.body_force_y, motions, loads_, load_scratch_);
+  rates_ =
+      compute_fluid_rates_symmetric(p, cells_, kernel, viscous, fluid_.body_force_x,
+                                    fluid_.body_force_y, motions, loads_, load_scratch_, transport);
   if (viscous.corrected) // 1/K at x^n, for the next step
     std::swap(p.inverse_viscous_moment, p.inverse_viscous_moment_next);
   StepProblem problem;
@@ -117,6 +119,7 @@ StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>
   const double y_low = geometry_.y_min, y_high = geometry_.y_max;
   std::size_t escaped = n;
   const double kick = first_step_ ? 0.5 * dt : dt;
+  const bool transport = fluid_.transport_pressure > 0;
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(min : escaped)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fluid(i)) {
@@ -124,8 +127,12 @@ StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>
       p.vx[i] += kick * p.ax[i];
       p.vy[i] += kick * p.ay[i];
       p.rho[i] += kick * p.drho_dt[i];
-      p.x[i] += dt * p.vx[i];
-      p.y[i] += dt * p.vy[i];
+      if (transport) { // dv~^{n+1/2} = dt/2 b^n
+        p.shift_vx[i] = 0.5 * dt * p.transport_ax[i];
+        p.shift_vy[i] = 0.5 * dt * p.transport_ay[i];
+      }
+      p.x[i] += dt * (p.vx[i] + p.shift_vx[i]);
+      p.y[i] += dt * (p.vy[i] + p.shift_vy[i]);
       if (!(p.y[i] > y_low && p.y[i] < y_high) || !std::isfinite(p.x[i]))
         escaped = std::min(escaped, i);
     } else {

@@ -4,6 +4,9 @@
 //   a^n, (drho/dt)^n from (x^n, v^n, rho^n)                                      (evaluate)
 //   v^{n+1/2} = v^{n-1/2} + dt a^n, rho^{n+1/2} = rho^{n-1/2} + dt (drho/dt)^n,
 //   x^{n+1} = x^n + dt v^{n+1/2}                                                   (advance)
+// With the transport velocity (fluid_forces.h) the particles move with
+//   v~^{n+1/2} = v^{n+1/2} + dt/2 b^n,  x^{n+1} = x^n + dt v~^{n+1/2}
+// (the velocity-Verlet form of Adami, Hu & Adams 2013, section 3.3).
 // Boundary particles move rigidly with their body (displacements given by the caller).
 #pragma once
 
@@ -26,7 +29,8 @@ struct FluidModel {
   double rest_density = 1000;                // rho0 [kg/m^3]
   double viscosity = 1e-3;                   // eta0 [Pa s]
   double speed_of_sound = 1;                 // c [m/s]
-  double background_pressure = 0;            // p_b [Pa]
+  double background_pressure = 0;            // p_b [Pa], in the equation of state
+  double transport_pressure = 0;             // p_t [Pa] of the transport velocity; 0 = off
   double body_force_x = 0, body_force_y = 0; // g [m/s^2]
   bool corrected_viscosity = true;           // second-moment corrected Morris operator
 };

@@ -66,6 +66,9 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   fluid.speed_of_sound = flow.speed_of_sound;
   fluid.background_pressure = scene.sph.background_pressure * scene.fluid.density *
                               flow.speed_of_sound * flow.speed_of_sound;
+  if (scene.sph.transport_velocity)
+    fluid.transport_pressure = scene.sph.transport_pressure * scene.fluid.density *
+                               flow.speed_of_sound * flow.speed_of_sound;
   fluid.corrected_viscosity = scene.sph.corrected_viscosity;
   sph::SolverGeometry geometry;
   geometry.length = scene.domain.length;

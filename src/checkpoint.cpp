@@ -12,7 +12,7 @@ namespace magchain {
 
 namespace {
 
-constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '1'};
+constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '2'};
 
 class Writer {
 public:
@@ -89,7 +89,11 @@ template <typename Archive, typename Particles> void particle_arrays(Archive& a,
                   &p.force_y,
                   &p.continuity_sum,
                   &p.moment_sum,
-                  &p.lever_torque})
+                  &p.lever_torque,
+                  &p.shift_vx,
+                  &p.shift_vy,
+                  &p.transport_ax,
+                  &p.transport_ay})
     a.vector(*v);
   a.vector(p.kind);
   a.vector(p.body);
@@ -161,7 +165,7 @@ Checkpoint read_checkpoint(const std::string& directory) {
   char head[sizeof(magic)];
   in.read(head, sizeof(head));
   if (!in || !std::equal(head, head + sizeof(magic), magic))
-    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 01)");
+    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 02)");
   Checkpoint checkpoint;
   Reader reader(in);
   contents(reader, checkpoint);

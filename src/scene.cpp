@@ -229,6 +229,9 @@ Scene parse_scene(ParameterHandler& prm) {
   // cylinders, where the flow around them would otherwise open voids at p <= 0 (tensile
   // instability; Morris et al. 1997 use a background pressure for flow past cylinders).
   const bool automatic_background = prm.get("background pressure") == "auto";
+  const std::string transport_choice = prm.get("transport velocity");
+  scene.sph.transport_pressure =
+      quantity(prm, "SPH", "transport pressure", Dimension::dimensionless);
   scene.sph.background_pressure =
       automatic_background ? -1.0
                            : quantity(prm, "SPH", "background pressure", Dimension::dimensionless);
@@ -313,12 +316,19 @@ Scene parse_scene(ParameterHandler& prm) {
     if (scene.particles.susceptibility.size() == 1 && n > 1)
       scene.particles.susceptibility.assign(n, scene.particles.susceptibility.front());
   }
-  // auto with cylinders: 0.05 rho c^2, five times the pressure fluctuation c is chosen for
-  // (|p - p0| <= delta rho c^2); 0.02 already lets voids open next to a rotating cylinder
-  // (verify free-cylinder). It also adds a spurious stress from particle disorder, measured
-  // by verify table1-sensitivity and verify free-cylinder.
+  // Transport velocity auto: on with cylinders, where the flow around them disorders the
+  // particles (the plain channel's lattice shears exactly and needs no correction).
+  scene.sph.transport_velocity =
+      transport_choice == "on" || (transport_choice == "auto" && scene.particles.count() > 0);
+  // Background pressure auto: none with the transport velocity (p_t keeps the particles
+  // ordered instead) and in the plain channel; 0.05 rho c^2 with cylinders and no
+  // transport velocity, five times the pressure fluctuation c is chosen for (|p - p0| <=
+  // delta rho c^2): 0.02 already lets voids open next to a rotating cylinder (verify
+  // free-cylinder). In the equation of state it adds a spurious stress from particle
+  // disorder, measured by verify table1-sensitivity and verify free-cylinder.
   if (automatic_background)
-    scene.sph.background_pressure = scene.particles.count() > 0 ? 0.05 : 0.0;
+    scene.sph.background_pressure =
+        scene.particles.count() > 0 && !scene.sph.transport_velocity ? 0.05 : 0.0;
   if (scene.magnetics.mason_number < 0)
     throw InputError("Magnetics/Mason number must be >= 0 (0 = use Magnetics/applied field)");
   if (scene.magnetics.mason_number > 0) {
@@ -499,7 +509,15 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "viscous condition of Morris et al. (1997)");
   prm.declare_entry("background pressure", "auto", Anything(),
                     "Background pressure as a fraction of rho0 c^2 (against tensile "
-                    "instability); auto = 0 without cylinders, 0.05 with them");
+                    "instability), in the equation of state; auto = 0.05 with cylinders and "
+                    "no transport velocity, else 0");
+  prm.declare_entry("transport velocity", "auto", Selection("auto|on|off"),
+                    "Transport-velocity formulation (Adami, Hu & Adams 2013): particles move "
+                    "with v + dt/2 b, b the acceleration of a background pressure that acts on "
+                    "positions only; auto = on with cylinders");
+  prm.declare_entry("transport pressure", "1", Anything(),
+                    "Background pressure p_t of the transport velocity as a fraction of "
+                    "rho0 c^2 (Adami et al. 2013 use p_t = rho0 c^2)");
   prm.declare_entry("CFL number", "0.25", Anything(), "dt <= CFL h / (c + |v|max)");
   prm.declare_entry("viscous time step factor", "0.125", Anything(), "dt <= factor h^2 / nu");
   prm.declare_entry("viscous operator", "corrected morris", Selection("corrected morris|morris"),
@@ -626,6 +644,8 @@ void validate_scene(const Scene& scene) {
           "SPH/density variation must lie in (0, 0.1]");
   require(s.speed_of_sound >= 0, "SPH/speed of sound must be >= 0 m/s (0 = automatic)");
   require(s.background_pressure >= 0, "SPH/background pressure must be >= 0");
+  require(s.transport_pressure > 0 && s.transport_pressure <= 10,
+          "SPH/transport pressure must lie in (0, 10]");
   require(s.cfl_number > 0 && s.cfl_number <= 1, "SPH/CFL number must lie in (0, 1]");
   require(s.viscous_time_step_factor > 0 && s.viscous_time_step_factor <= 0.5,
           "SPH/viscous time step factor must lie in (0, 0.5]");

@@ -76,7 +76,9 @@ struct SPHSettings {
   KernelKind kernel = KernelKind::wendland_c2;
   double density_variation = 0.01;  // delta: speed of sound chosen so |drho/rho| ~ delta
   double speed_of_sound = 0.0;      // c [m/s]; 0 = chosen from the flow (Morris et al. 1997)
-  double background_pressure = 0.0; // p_b as a fraction of rho c^2
+  double background_pressure = 0.0; // p_b as a fraction of rho c^2 (equation of state)
+  bool transport_velocity = false;  // Adami et al. (2013) transport velocity
+  double transport_pressure = 1.0;  // its background pressure p_t as a fraction of rho c^2
   double cfl_number = 0.25;
   double viscous_time_step_factor = 0.125; // dt <= factor h^2 / nu
   bool corrected_viscosity = true;         // second-moment corrected Morris operator

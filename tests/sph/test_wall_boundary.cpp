@@ -231,3 +231,182 @@ TEST(Momentum, SymmetricPairLoopAgreesWithGatherForm) {
     EXPECT_NEAR(gather_loads[b].force_y, solver.body_loads()[b].force_y, 1e-10 * load_scale);
   }
 }
+
+namespace {
+
+// A disordered solver with random transport-velocity corrections dv~ on the fluid
+// particles (as left by a previous advance) and the transport velocity switched on.
+WCSPHSolver disordered_transport_solver(unsigned seed, double transport_pressure) {
+  WCSPHSolver base = disordered_solver(seed, 0.25, 2e-3, 0.3);
+  ParticleArrays p = base.particles();
+  std::mt19937 random(seed + 1);
+  std::uniform_real_distribution<double> shift(-2e-3, 2e-3);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i)) {
+      p.shift_vx[i] = shift(random);
+      p.shift_vy[i] = shift(random);
+    }
+  FluidModel fluid = base.fluid();
+  fluid.transport_pressure = transport_pressure;
+  return WCSPHSolver(std::move(p), fluid, base.geometry(), 2);
+}
+
+// rms over fluid particles of |sum_j V_j grad W_ij| dp: zero on a perfect lattice.
+double lattice_disorder(const WCSPHSolver& solver, double transport_pressure) {
+  const ParticleArrays& p = solver.particles();
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i)) {
+      // b_i = -(2 p_t / rho_i) sum_j V_j grad W
+      const double scale = p.density[i] / (2 * transport_pressure);
+      sum += (p.transport_ax[i] * p.transport_ax[i] + p.transport_ay[i] * p.transport_ay[i]) *
+             scale * scale;
+      ++count;
+    }
+  return std::sqrt(sum / count) * 0.0005;
+}
+
+} // namespace
+
+TEST(TransportVelocity, SymmetricPairLoopAgreesWithGatherForm) {
+  // With the transport velocity (continuity with v~, the A = rho v (x) dv~ stress and the
+  // background-pressure acceleration b) the pair-once loop and the gather form agree.
+  const double transport_pressure = 90; // rho c^2
+  WCSPHSolver solver = disordered_transport_solver(5, transport_pressure);
+  std::vector<RigidMotion> motions(2);
+  motions[0].velocity_x = -0.01;
+  motions[1].velocity_x = 0.01;
+  ASSERT_TRUE(solver.evaluate(motions).ok);
+  ASSERT_TRUE(solver.evaluate(motions).ok); // 1/K of these positions in use (see above)
+  const WendlandC2 kernel(1.3 * 0.0005);
+  const ViscousModel viscous{2e-3, 1.3 * 0.0005, true};
+  const TransportVelocity transport{transport_pressure};
+  ParticleArrays gather = solver.particles();
+  compute_fluid_rates(gather, solver.cells(), kernel, viscous, 0.0, 0.0, transport);
+  std::vector<BodyLoad> gather_loads(2), scratch;
+  compute_boundary_loads(gather, solver.cells(), kernel, viscous, motions, gather_loads, scratch,
+                         transport);
+  // The same state without dv~ and p_t: the transport terms really change the rates.
+  ParticleArrays plain = solver.particles();
+  std::fill(plain.shift_vx.begin(), plain.shift_vx.end(), 0.0);
+  std::fill(plain.shift_vy.begin(), plain.shift_vy.end(), 0.0);
+  compute_fluid_rates(plain, solver.cells(), kernel, viscous, 0.0, 0.0);
+  const ParticleArrays& p = solver.particles();
+  double scale = 0, transport_scale = 0, change = 0, density_change = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    scale = std::max(scale, std::hypot(p.ax[i], p.ay[i]));
+    transport_scale = std::max(transport_scale, std::hypot(p.transport_ax[i], p.transport_ay[i]));
+    change = std::max(change, std::hypot(p.ax[i] - plain.ax[i], p.ay[i] - plain.ay[i]));
+    density_change = std::max(density_change, std::abs(p.drho_dt[i] - plain.drho_dt[i]) /
+                                                  (std::abs(p.drho_dt[i]) + 1e-14));
+  }
+  ASSERT_GT(transport_scale, 0);
+  EXPECT_GT(change, 1e-6 * scale); // the A term is there
+  EXPECT_GT(density_change, 1e-3); // continuity uses v~
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fluid(i)) {
+      EXPECT_EQ(p.transport_ax[i], 0.0);
+      continue;
+    }
+    ASSERT_NEAR(gather.ax[i], p.ax[i], 1e-11 * scale) << i;
+    ASSERT_NEAR(gather.ay[i], p.ay[i], 1e-11 * scale) << i;
+    ASSERT_NEAR(gather.drho_dt[i], p.drho_dt[i], 1e-11 * std::abs(p.drho_dt[i]) + 1e-14) << i;
+    ASSERT_NEAR(gather.transport_ax[i], p.transport_ax[i], 1e-11 * transport_scale) << i;
+    ASSERT_NEAR(gather.transport_ay[i], p.transport_ay[i], 1e-11 * transport_scale) << i;
+  }
+  for (int b = 0; b < 2; ++b) {
+    const double load_scale =
+        std::hypot(solver.body_loads()[b].force_x, solver.body_loads()[b].force_y);
+    EXPECT_NEAR(gather_loads[b].force_x, solver.body_loads()[b].force_x, 1e-10 * load_scale);
+    EXPECT_NEAR(gather_loads[b].force_y, solver.body_loads()[b].force_y, 1e-10 * load_scale);
+  }
+}
+
+TEST(TransportVelocity, FluidAndWallsStillExchangeExactlyOppositeForces) {
+  // The A-stress term is a symmetric pair term: Newton's third law still holds exactly.
+  WCSPHSolver solver = disordered_transport_solver(9, 90);
+  std::vector<RigidMotion> motions(2);
+  motions[0].velocity_x = -0.01;
+  motions[1].velocity_x = 0.01;
+  ASSERT_TRUE(solver.evaluate(motions).ok);
+  const ParticleArrays& p = solver.particles();
+  double px = 0, py = 0, scale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i)) {
+      px += p.mass[i] * p.ax[i];
+      py += p.mass[i] * p.ay[i];
+      scale += p.mass[i] * std::hypot(p.ax[i], p.ay[i]);
+    }
+  const auto& loads = solver.body_loads();
+  EXPECT_NEAR(px + loads[0].force_x + loads[1].force_x, 0.0, 1e-12 * scale);
+  EXPECT_NEAR(py + loads[0].force_y + loads[1].force_y, 0.0, 1e-12 * scale);
+}
+
+TEST(TransportVelocity, PerfectLatticeFeelsNoBackgroundPressure) {
+  // On the initial lattice (fluid and walls) sum_j V_j grad W_ij vanishes by symmetry:
+  // the transport velocity leaves an undisturbed shear flow exactly as it is.
+  Box box = make_box();
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 1e-3;
+  fluid.speed_of_sound = 0.3;
+  fluid.transport_pressure = 90;
+  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                          Kernel::wendland_c2};
+  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  std::vector<RigidMotion> motions(2);
+  ASSERT_TRUE(solver.evaluate(motions).ok);
+  // dp |sum_j V_j grad W_ij| is about 0.4 for a particle with neighbours on one side only
+  // and 0.1 for the jittered fluid of the next test; the lattice gives round-off.
+  EXPECT_LT(lattice_disorder(solver, 90), 1e-12);
+}
+
+TEST(TransportVelocity, RelaxesADisorderedFluidTowardsAUniformDistribution) {
+  // Fluid at rest with jittered positions and uniform density: nothing drives the
+  // particles without the transport velocity; with it the background pressure p_t moves
+  // them towards a uniform arrangement (AHA 2013), at fixed momentum (no stress added).
+  auto run = [](double transport_pressure) {
+    Box box = make_box();
+    std::mt19937 random(3);
+    std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+    for (std::size_t i = 0; i < box.particles.size(); ++i)
+      if (box.particles.is_fluid(i) && box.particles.y[i] > 4 * box.spacing &&
+          box.particles.y[i] < box.height - 4 * box.spacing) {
+        box.particles.x[i] += jitter(random) * box.spacing;
+        box.particles.y[i] += jitter(random) * box.spacing;
+      }
+    FluidModel fluid;
+    fluid.rest_density = 1000;
+    fluid.viscosity = 1e-3;
+    fluid.speed_of_sound = 0.3;
+    fluid.transport_pressure = transport_pressure;
+    SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                            Kernel::wendland_c2};
+    WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+    // Measure the disorder with a probe p_t on a copy (the plain run has p_t = 0).
+    auto disorder = [&]() {
+      FluidModel probe_fluid = fluid;
+      probe_fluid.transport_pressure = 90;
+      WCSPHSolver probe(solver.particles(), probe_fluid, geometry, 2);
+      std::vector<RigidMotion> rest(2);
+      EXPECT_TRUE(probe.evaluate(rest).ok);
+      return lattice_disorder(probe, 90);
+    };
+    const double before = disorder();
+    std::cerr << "initial disorder " << before << "\n";
+    std::vector<RigidMotion> motions(2);
+    std::vector<RigidDisplacement> displacements(2);
+    const double dt = solver.stable_time_step(0.25, 0.125);
+    for (int step = 0; step < 300; ++step) {
+      EXPECT_TRUE(solver.evaluate(motions).ok);
+      EXPECT_TRUE(solver.advance(dt, displacements, motions).ok);
+    }
+    return disorder() / before;
+  };
+  const double with_transport = run(90), without = run(0);
+  std::cerr << "disorder after 300 steps / initial: transport velocity " << with_transport
+            << ", none " << without << "\n";
+  EXPECT_LT(with_transport, 0.5);
+  EXPECT_LT(with_transport, 0.6 * without);
+}
