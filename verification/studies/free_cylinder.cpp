@@ -18,22 +18,34 @@ namespace {
 struct FreeCylinderCase {
   double a_over_dp;
   double cell_over_a;         // H = L = cell_over_a x a
-  double background_pressure; // p_b / (rho c^2)
+  double background_pressure; // p_b / (rho c^2) in the equation of state
+  bool transport_velocity;    // Adami et al. (2013), the default with cylinders
 };
 
 int run_free_cylinder(const StudyOptions& options) {
   std::vector<FreeCylinderCase> cases;
   if (options.quick)
-    cases = {{4, 8, 0.05}, {6, 8, 0.05}};
-  else
+    cases = {{4, 8, 0, true}, {6, 8, 0, true}};
+  else {
+    for (auto [r, cell] : {std::pair{4.0, 8.0},
+                           {6.0, 8.0},
+                           {8.0, 8.0},
+                           {12.0, 8.0},
+                           {16.0, 8.0},
+                           {4.0, 16.0},
+                           {6.0, 16.0},
+                           {8.0, 16.0}})
+      cases.push_back({r, cell, 0, true});
+    // The former default and its variant: background pressure in the equation of state.
     for (double pb : {0.05, 0.02})
       for (auto [r, cell] : {std::pair{4.0, 8.0}, {6.0, 8.0}, {8.0, 8.0}, {4.0, 16.0}, {6.0, 16.0}})
-        cases.push_back({r, cell, pb});
+        cases.push_back({r, cell, pb, false});
+  }
   const double a = 0.00125, gdot = 1.0, end_strain = 3.0;
-  ResultsTable table("free-cylinder",
-                     {"a_over_dp", "confinement_2a_over_H", "background_pressure", "rotation_ratio",
-                      "reference", "error_percent", "drift_over_a", "speed_over_U", "particles",
-                      "steps", "wall_time_s", "quick"});
+  ResultsTable table("free-cylinder", {"a_over_dp", "confinement_2a_over_H", "transport_velocity",
+                                       "background_pressure", "rotation_ratio", "reference",
+                                       "error_percent", "drift_over_a", "speed_over_U", "particles",
+                                       "steps", "wall_time_s", "quick"});
   std::vector<std::vector<std::string>> rows(cases.size());
   int failures = 0;
   run_cases_in_parallel(cases.size(), [&](std::size_t k, std::mutex& mutex) {
@@ -41,13 +53,14 @@ int run_free_cylinder(const StudyOptions& options) {
     const double size = c.cell_over_a * a;
     const std::string size_text = ResultsTable::number(size, 12);
     const std::string centre = ResultsTable::number(0.5 * size, 12);
-    const Scene scene =
-        read_scene("cases/free_cylinder_shear.prm",
-                   {"SPH/particles per radius=" + ResultsTable::number(c.a_over_dp),
-                    "Domain/length=" + size_text, "Domain/height=" + size_text,
-                    "Particles/centers=" + centre + "," + centre, "SPH/threads=1",
-                    "Time/end strain=" + ResultsTable::number(end_strain),
-                    "SPH/background pressure=" + ResultsTable::number(c.background_pressure)});
+    const Scene scene = read_scene(
+        "cases/free_cylinder_shear.prm",
+        {"SPH/particles per radius=" + ResultsTable::number(c.a_over_dp),
+         "Domain/length=" + size_text, "Domain/height=" + size_text,
+         "Particles/centers=" + centre + "," + centre, "SPH/threads=1",
+         "Time/end strain=" + ResultsTable::number(end_strain),
+         "SPH/background pressure=" + ResultsTable::number(c.background_pressure),
+         std::string("SPH/transport velocity=") + (c.transport_velocity ? "on" : "off")});
     RunOptions run_options;
     run_options.write_files = false;
     run_options.print = false;
@@ -59,6 +72,7 @@ int run_free_cylinder(const StudyOptions& options) {
       std::cerr << "free-cylinder: a/dp = " << c.a_over_dp << " failed: " << r.failure << "\n";
       rows[k] = {ResultsTable::number(c.a_over_dp),
                  ResultsTable::number(2.0 / c.cell_over_a, 4),
+                 c.transport_velocity ? "1" : "0",
                  ResultsTable::number(c.background_pressure),
                  "nan",
                  "1",
@@ -78,6 +92,7 @@ int run_free_cylinder(const StudyOptions& options) {
     const double speed = std::hypot(cyl.vx, cyl.vy) / (0.5 * gdot * size);
     rows[k] = {ResultsTable::number(c.a_over_dp),
                ResultsTable::number(2.0 / c.cell_over_a, 4),
+               c.transport_velocity ? "1" : "0",
                ResultsTable::number(c.background_pressure),
                ResultsTable::number(ratio, 5),
                "1",
@@ -104,8 +119,10 @@ int run_free_cylinder(const StudyOptions& options) {
               "confined cylinder turns slightly slower). drift: distance of the centre from "
               "the channel centre at the end, speed: its speed over the wall speed. A row of nan: "
               "the run went unstable (time step collapse at a fluid particle next to the "
-              "cylinder). background_pressure: SPH/background pressure (0.05 is the default "
-              "with cylinders).");
+              "cylinder). transport_velocity: SPH/transport velocity (1 = on, the default with "
+              "cylinders; p_t = rho c^2 moves the particles, no background pressure in the "
+              "equation of state). background_pressure: SPH/background pressure with the "
+              "transport velocity off (0.05 was the default before it).");
   std::cerr << "wrote " << options.results_directory << "/free-cylinder.{csv,md}\n";
   return failures == 0 ? 0 : 1;
 }

@@ -27,13 +27,16 @@ double kang_reference(double mason) {
 }
 
 int run_table1(const StudyOptions& options) {
+  // Cheapest first, so that a long full study that is stopped has its coarse rows (the
+  // cost grows like (a/dp)^3: the time step is acoustic, c set by the magnetic force).
   std::vector<double> resolutions =
-      options.quick ? std::vector<double>{6} : std::vector<double>{6, 9, 12.5};
+      options.quick ? std::vector<double>{6} : std::vector<double>{6, 9, 12.5, 18.75};
   std::vector<Table1Case> cases;
   for (double r : resolutions)
     for (const char* solver : {"fe", "sph"})
       for (double mason : {0.16, 0.016})
-        cases.push_back({solver, mason, r});
+        if (std::string(solver) == "fe" || r <= 12.5)
+          cases.push_back({solver, mason, r});
 
   ResultsTable table("table1", {"magnetics", "mason", "a_over_dp", "sigma_star", "reference",
                                 "error_percent", "wall_time_s", "quick", "steady_reached", "strain",
@@ -50,7 +53,8 @@ int run_table1(const StudyOptions& options) {
       "of a/18.75 (the paper's dp) at every resolution, fluid started in the linear shear "
       "profile, neutrally buoyant cylinders (Newton-Euler), contact range a/18.75 and "
       "strength 100, magnetic field re-solved after 0.01 a of motion (forces held in "
-      "between), SPH/background pressure 0.05 rho c^2. sigma* = mean of both wall stresses "
+      "between), transport velocity with p_t = rho c^2 and no background pressure in the "
+      "equation of state. sigma* = mean of both wall stresses "
       "over the last 0.5 strain (up to gdot t = 3 simulated); steady_reached: three "
       "successive windows within 2e-3. Runs one after the other on 2 threads. Reference: "
       "Kang et al. (2012), Stokes-flow DNS.";
@@ -128,8 +132,9 @@ int run_table1_sensitivity(const StudyOptions& options) {
                                          {"Contact/range", "0.0333333 mm"},
                                          {"Contact/range", "0.133333 mm"},
                                          {"Contact/strength", "300"},
-                                         {"SPH/background pressure", "0.01"},
-                                         {"SPH/background pressure", "0.02"},
+                                         {"SPH/transport pressure", "0.5"},
+                                         {"SPH/transport pressure", "2"},
+                                         {"SPH/transport velocity", "off"},
                                          {"Magnetics/re-solve distance", "0.003"},
                                          {"Magnetics/re-solve distance", "0.03"}};
   const std::vector<double> masons =
@@ -154,9 +159,10 @@ int run_table1_sensitivity(const StudyOptions& options) {
   const std::string notes =
       "cases/table1_chain8.prm at a/dp = 6 with FE magnetics, one parameter changed per row "
       "(baseline: Contact/range = a/18.75 = 0.0667 mm, Contact/strength = 100, "
-      "SPH/background pressure = 0.05 rho c^2, Magnetics/re-solve "
-      "distance = "
-      "0.01 a); sigma* over the last 0.5 of gdot t = 3.";
+      "SPH/transport velocity on with SPH/transport pressure = rho c^2, Magnetics/re-solve "
+      "distance = 0.01 a). SPH/transport velocity = off: particles move with v and the "
+      "equation of state has the background pressure 0.05 rho c^2 (the default before the "
+      "transport velocity). sigma* over the last 0.5 of gdot t = 3.";
   auto write = [&](ResultsTable& t) {
     t.write(options.results_directory, "Table 1 chain: sensitivity to model parameters", command,
             notes);
