@@ -21,6 +21,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/grid_refinement.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/precondition.h>
@@ -311,6 +312,47 @@ struct MagnetostaticSolver::Impl {
     return problem.mu0 * energy;
   }
 
+  // H = grad phi at `points` (channel: wrapped into the mesh's periodic cut), located with
+  // an R-tree of the vertices (GridTools::Cache) and the previous point's cell as the hint;
+  // the points of one cell are evaluated together (FEValues on those unit points).
+  void sample_field(const std::vector<std::array<double, 2>>& points,
+                    std::vector<std::array<double, 2>>& field, std::vector<int>& material) const {
+    field.assign(points.size(), {{std::nan(""), std::nan("")}});
+    material.assign(points.size(), -1);
+    if (points.empty())
+      return;
+    const GridTools::Cache<2> cache(tria, mapping);
+    std::map<unsigned int, std::pair<std::vector<Point<2>>, std::vector<std::size_t>>> by_cell;
+    auto hint = tria.begin_active();
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      Point<2> x(points[k][0], points[k][1]);
+      if (periodic())
+        x[0] = wrap_into_cut(mesh, problem.length, x[0], x[1]);
+      const auto found = GridTools::find_active_cell_around_point(cache, x, hint);
+      if (found.first.state() != IteratorState::valid)
+        continue;
+      hint = found.first;
+      auto& entry = by_cell[found.first->active_cell_index()];
+      entry.first.push_back(GeometryInfo<2>::project_to_unit_cell(found.second));
+      entry.second.push_back(k);
+    }
+    std::vector<DoFHandler<2>::active_cell_iterator> cells(tria.n_active_cells());
+    for (const auto& cell : dof_handler.active_cell_iterators())
+      cells[cell->active_cell_index()] = cell;
+    for (const auto& [index, entry] : by_cell) {
+      const auto& cell = cells[index];
+      const Quadrature<2> unit_points(entry.first);
+      FEValues<2> values(mapping, fe, unit_points, update_gradients);
+      values.reinit(cell);
+      std::vector<Tensor<1, 2>> grad(unit_points.size());
+      values.get_function_gradients(solution, grad);
+      for (std::size_t q = 0; q < entry.second.size(); ++q) {
+        field[entry.second[q]] = {{grad[q][0], grad[q][1]}};
+        material[entry.second[q]] = static_cast<int>(cell->material_id());
+      }
+    }
+  }
+
   void write_vtu(const std::string& file) const {
     FieldPostprocessor field;
     Vector<float> mu(tria.n_active_cells()), material(tria.n_active_cells());
@@ -427,6 +469,10 @@ void MagnetostaticSolver::set_vtu_file(const std::string& file) {
   impl->options.vtu_file = file;
 }
 
+void MagnetostaticSolver::set_field_points(const std::vector<std::array<double, 2>>& points) {
+  impl->options.field_points = points;
+}
+
 MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<double, 2>>& centers) {
   Impl& s = *impl;
   if (centers.size() != s.problem.centers.size())
@@ -531,13 +577,7 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
 
   timer.restart();
   result.field_energy = s.field_energy();
-  for (const auto& p : s.options.field_points) {
-    Point<2> x(p[0], p[1]);
-    if (s.periodic())
-      x[0] = wrap_into_cut(s.mesh, s.problem.length, x[0], x[1]);
-    const Tensor<1, 2> H = VectorTools::point_gradient(s.mapping, s.dof_handler, s.solution, x);
-    result.field_samples.push_back({{H[0], H[1]}});
-  }
+  s.sample_field(s.options.field_points, result.field_samples, result.field_sample_material);
   if (!s.options.vtu_file.empty())
     s.write_vtu(s.options.vtu_file);
   result.wall_times["output"] = timer.wall_time();

@@ -93,6 +93,9 @@ struct MagnetostaticResult {
   double force_difference = 0;                      // max_i |F_vol,i - F_surf,i| / max_i |F_vol,i|
   double field_energy = 0;                          // int mu |grad phi|^2 over the domain [J/m]
   std::vector<std::array<double, 2>> field_samples; // H at options.field_points
+  // material id of the cell each field point was found in (0 fluid, k + 1 cylinder k);
+  // -1: outside the mesh (that sample is NaN)
+  std::vector<int> field_sample_material;
   std::vector<CycleStats> cycles;
   unsigned int dofs = 0, cells = 0, cg_iterations = 0;
   double periodic_cut = 0;                  // channel: the mesh's cut x = x0 + s y: x0
@@ -122,6 +125,8 @@ public:
   MagnetostaticResult solve(const std::vector<std::array<double, 2>>& centers);
   /// VTU file of the next solve() (empty: none).
   void set_vtu_file(const std::string& file);
+  /// Points where the next solve() samples H = grad phi (result.field_samples).
+  void set_field_points(const std::vector<std::array<double, 2>>& points);
 
 private:
   struct Impl;

@@ -199,7 +199,10 @@ FittedMesh generate_fitted_mesh(const ProblemDescription& p, const FEOptions& o,
       tools.push_back({2, occ::addDisk(c[0], c[1], 0, a, a)});
     gmsh::vectorpair out;
     std::vector<gmsh::vectorpair> out_map;
-    occ::fragment({{2, domain}}, tools, out, out_map);
+    if (tools.empty()) // no cylinders: the bare channel (or disc)
+      out_map.push_back({{2, domain}});
+    else
+      occ::fragment({{2, domain}}, tools, out, out_map);
     occ::synchronize();
 
     std::vector<int> disk(n), circle_curves;
@@ -262,18 +265,28 @@ FittedMesh generate_fitted_mesh(const ProblemDescription& p, const FEOptions& o,
     const double hmax =
         channel ? std::max(hc, o.max_mesh_size * a) : std::max(hc, 0.25 * mesh.outer_radius);
     namespace field = gmsh::model::mesh::field;
-    const int distance = field::add("Distance");
-    field::setNumbers(distance, "CurvesList",
-                      std::vector<double>(circle_curves.begin(), circle_curves.end()));
-    field::setNumber(distance, "NumPointsPerCurve",
-                     std::max(100.0, std::ceil(4 * 2 * M_PI * a / hc)));
-    const int threshold = field::add("Threshold");
-    field::setNumber(threshold, "InField", distance);
-    field::setNumber(threshold, "SizeMin", 2 * hc);
-    field::setNumber(threshold, "SizeMax", 2 * hmax);
-    field::setNumber(threshold, "DistMin", 0);
-    field::setNumber(threshold, "DistMax", (hmax - hc) / grading);
-    std::vector<double> sizes{static_cast<double>(threshold)};
+    std::vector<double> sizes;
+    if (circle_curves.empty()) { // no cylinders: the cap everywhere
+      const int uniform = field::add("MathEval");
+      std::ostringstream expr;
+      expr.precision(17);
+      expr << 2 * hmax;
+      field::setString(uniform, "F", expr.str());
+      sizes.push_back(uniform);
+    } else {
+      const int distance = field::add("Distance");
+      field::setNumbers(distance, "CurvesList",
+                        std::vector<double>(circle_curves.begin(), circle_curves.end()));
+      field::setNumber(distance, "NumPointsPerCurve",
+                       std::max(100.0, std::ceil(4 * 2 * M_PI * a / hc)));
+      const int threshold = field::add("Threshold");
+      field::setNumber(threshold, "InField", distance);
+      field::setNumber(threshold, "SizeMin", 2 * hc);
+      field::setNumber(threshold, "SizeMax", 2 * hmax);
+      field::setNumber(threshold, "DistMin", 0);
+      field::setNumber(threshold, "DistMax", (hmax - hc) / grading);
+      sizes.push_back(threshold);
+    }
     // narrow gaps: h = h_gap + grading/2 * (distance to the gap's midpoint) (MathEval;
     // "x - -1" does not parse there: the shift is written with its sign)
     for (const auto& g : narrow_gaps(p, centers, o)) {

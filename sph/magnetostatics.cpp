@@ -227,10 +227,15 @@ bool MagnetostaticSolver::fit_field(const KernelType& kernel, double x, double y
 }
 
 bool MagnetostaticSolver::fluid_field_at(double x, double y, double& hx, double& hy) const {
+  return field_at(x, y, 0, hx, hy);
+}
+
+bool MagnetostaticSolver::field_at(double x, double y, std::int32_t region, double& hx,
+                                   double& hy) const {
   if (hx_.empty())
-    throw std::logic_error("MagnetostaticSolver: fluid_field_at before solve");
+    throw std::logic_error("MagnetostaticSolver: field_at before solve");
   return with_kernel(options_.kernel, options_.smoothing_length,
-                     [&](const auto& kernel) { return fit_field(kernel, x, y, 0, hx, hy); });
+                     [&](const auto& kernel) { return fit_field(kernel, x, y, region, hx, hy); });
 }
 
 std::vector<CylinderMaxwellLoad> MagnetostaticSolver::cylinder_loads(

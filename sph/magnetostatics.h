@@ -89,6 +89,10 @@ public:
 
   /// H at (x, y) by the linear MLS fit (M4) of fluid-particle fields; false if no fit.
   bool fluid_field_at(double x, double y, double& hx, double& hy) const;
+  /// H at (x, y) by the linear MLS fit (M4) of the particle fields of `region` only (0: fluid,
+  /// k + 1: cylinder k; Dirichlet wall particles never take part); false if no particle of
+  /// that region lies within the kernel support.
+  bool field_at(double x, double y, std::int32_t region, double& hx, double& hy) const;
 
   /// Maxwell-stress loads (M3) on cylinders of `radius` at `centers` in a fluid of `mu0`;
   /// walls at y = wall_bottom, wall_top bound the ring radius as well; delta = ring_offset

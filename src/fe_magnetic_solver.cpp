@@ -76,10 +76,17 @@ MagneticForceReport FEMagneticSolver::compute(const std::vector<std::array<doubl
     vtu_file = file.str();
   }
   solver->set_vtu_file(vtu_file);
+  solver->set_field_points(field_points_);
   try {
     result = solver->solve(centers);
   } catch (const fem::FEInputError& e) {
     throw InputError(e.what());
+  }
+  field_samples_ = {};
+  for (std::size_t k = 0; k < result.field_samples.size(); ++k) {
+    field_samples_.hx.push_back(result.field_samples[k][0]);
+    field_samples_.hy.push_back(result.field_samples[k][1]);
+    field_samples_.region.push_back(result.field_sample_material[k]);
   }
 
   MagneticForceReport report;

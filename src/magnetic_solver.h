@@ -28,6 +28,15 @@ struct MagneticForceReport {
   std::string mesh_decision; // fe: whether the mesh was reused or regenerated
 };
 
+/// H = grad phi sampled by a solve at the points given to set_field_points().
+struct FieldSamples {
+  std::vector<double> hx, hy; // [A/m]; NaN where `region` is -1
+  // the region the value belongs to: 0 fluid, k + 1 cylinder k (FE: the material of the
+  // mesh cell the point was found in; SPH: the requested region, whose particles were fitted);
+  // -1: no value (outside the mesh, or no particle of the region within the kernel support)
+  std::vector<int> region;
+};
+
 class MagneticSolver {
 public:
   virtual ~MagneticSolver() = default;
@@ -37,9 +46,21 @@ public:
   virtual MagneticForceReport compute(const std::vector<std::array<double, 2>>& centers) = 0;
   /// Whether compute() prints its per-solve report on stderr (coupled runs turn it off).
   void set_report(bool on) { report_ = on; }
+  /// Points where the next compute() samples H, each with the region it lies in (0 fluid,
+  /// k + 1 cylinder k): the field jumps at a cylinder surface, so a value belongs to a side.
+  void set_field_points(const std::vector<std::array<double, 2>>& points,
+                        const std::vector<int>& regions) {
+    field_points_ = points;
+    field_regions_ = regions;
+  }
+  /// H at the field points of the last compute(), in their order.
+  const FieldSamples& field_samples() const { return field_samples_; }
 
 protected:
   bool report_ = true;
+  std::vector<std::array<double, 2>> field_points_;
+  std::vector<int> field_regions_;
+  FieldSamples field_samples_;
 };
 
 /// The adapter for `kind`; throws InputError if the scene cannot use it.

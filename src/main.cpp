@@ -1,4 +1,5 @@
 // magchain command line: run | forces (verify and test are dispatched by ./magchain).
+#include "field_comparison.h"
 #include "forces_command.h"
 #include "input_error.h"
 #include "scene.h"
@@ -16,6 +17,7 @@ const char* usage_text =
     "usage: magchain run CASE.prm [--set \"Section/param=value\"]... [--output DIR]\n"
     "       magchain run --resume DIR   (continue a stopped run from DIR/checkpoint.bin)\n"
     "       magchain forces CASE.prm [--solver fe|sph|both] [--set ...]\n"
+    "       magchain fields CASE.prm [--output DIR] [--grid POINTS_PER_RADIUS] [--set ...]\n"
     "       magchain parameters   (every scene parameter with its default and meaning)\n";
 
 struct CommandLine {
@@ -25,6 +27,7 @@ struct CommandLine {
   std::string output_directory;
   std::string solver;
   std::string resume_directory;
+  std::string grid; // fields: sample points per cylinder radius
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -47,6 +50,8 @@ CommandLine parse_command_line(int argc, char** argv) {
       line.output_directory = value(arg);
     else if (arg == "--solver")
       line.solver = value(arg);
+    else if (arg == "--grid")
+      line.grid = value(arg);
     else if (arg == "--resume")
       line.resume_directory = value(arg);
     else if (!arg.empty() && arg[0] == '-')
@@ -89,6 +94,15 @@ int main(int argc, char** argv) {
     if (line.command == "forces") {
       const magchain::Scene scene = magchain::read_scene(line.case_file, line.overrides);
       return magchain::forces_command(scene, line.solver, std::cout);
+    }
+    if (line.command == "fields") {
+      const magchain::Scene scene = magchain::read_scene(line.case_file, line.overrides);
+      magchain::FieldComparisonOptions options;
+      options.output_directory = line.output_directory.empty() ? "output/" + scene.name + "/fields"
+                                                               : line.output_directory;
+      if (!line.grid.empty())
+        options.grid_points_per_radius = magchain::parse_grid_option(line.grid);
+      return magchain::fields_command(scene, options, std::cout);
     }
     throw magchain::InputError("unknown command '" + line.command + "'");
   } catch (const magchain::InputError& e) {

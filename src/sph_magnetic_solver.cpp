@@ -90,6 +90,17 @@ MagneticForceReport SPHMagneticSolver::compute(const std::vector<std::array<doub
     field.wall = mp.dirichlet;
     report.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // H at the requested points (after the timing: not part of the solve): MLS fit (M4) of the
+    // particles of each point's region
+    field_samples_ = {};
+    for (std::size_t k = 0; k < field_points_.size(); ++k) {
+      const int region = k < field_regions_.size() ? field_regions_[k] : 0;
+      double hx = std::nan(""), hy = std::nan("");
+      const bool ok = solver.field_at(field_points_[k][0], field_points_[k][1], region, hx, hy);
+      field_samples_.hx.push_back(ok ? hx : std::nan(""));
+      field_samples_.hy.push_back(ok ? hy : std::nan(""));
+      field_samples_.region.push_back(ok ? region : -1);
+    }
     std::ostringstream err;
     err << "sph: " << n << " particles (" << n - cylinder_particles - wall_particles << " fluid, "
         << cylinder_particles << " cylinder, " << wall_particles
