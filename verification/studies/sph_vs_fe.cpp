@@ -4,7 +4,8 @@
 //   chain9 : the paper's N = 9 chain (cases/forces_chain9.prm: L = 10 mm, H = 25 mm, gap dp
 //            at a/dp = 18.75, i.e. a fixed gap of a/18.75 at every SPH resolution);
 //   pair   : two cylinders along H0 at gap a (centre distance 3 a), centred in that channel.
-// chi in {0.1, 1, 10}; a/dp in {6, 9, 12.5} (--quick) plus 18.75 (full).
+// chi in {0.1, 1, 10, 100, 1000}; a/dp in {6, 9, 12.5} (--quick) plus 18.75 (full). An SPH
+// solve whose CG does not converge gives a row that says so (computed = "SPH failed: ...").
 // Relative error: max_i |F_i - F_i^FE| / max_i |F_i^FE| over the cylinders; the quantity
 // column names the y-force of the cylinder with the largest FE force (computed, reference).
 #include "src/fe_magnetic_solver.h"
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,7 +52,7 @@ const StudyRegistration registration(
                           "quantity", "computed", "reference", "relative_error", "wall_time_s",
                           "fe_reference", "fe_wall_time_s", "quick"});
       for (const auto& configuration : configurations) {
-        for (const double chi : {0.1, 1.0, 10.0}) {
+        for (const double chi : {0.1, 1.0, 10.0, 100.0, 1000.0}) {
           std::vector<std::string> overrides = configuration.overrides;
           overrides.push_back("Particles/susceptibility=" + ResultsTable::number(chi, 6));
           std::vector<std::string> fe_overrides = overrides;
@@ -75,7 +77,21 @@ const StudyRegistration registration(
                                     ResultsTable::number(resolution, 6));
             const Scene scene = read_scene(case_file, sph_overrides);
             SPHMagneticSolver sph(scene);
-            const MagneticForceReport r = sph.compute(scene.particles.centers);
+            MagneticForceReport r;
+            try {
+              r = sph.compute(scene.particles.centers);
+            } catch (const std::runtime_error& e) { // e.g. CG did not converge
+              std::cerr << "sph-vs-fe: " << configuration.name << " chi " << chi << " a/dp "
+                        << resolution << ": SPH failed: " << e.what() << "\n";
+              table.add_row({configuration.name, ResultsTable::number(chi, 3),
+                             ResultsTable::number(resolution, 4), "", "",
+                             "Fy of cylinder " + std::to_string(largest + 1) + " [N/m]",
+                             std::string("SPH failed: ") + e.what(),
+                             ResultsTable::number(reference.loads[largest].force_y, 8), "", "",
+                             "Q3", ResultsTable::number(reference.wall_time_s, 3),
+                             options.quick ? "1" : "0"});
+              continue;
+            }
             double error = 0;
             for (std::size_t i = 0; i < r.loads.size(); ++i)
               error = std::max(error, std::hypot(r.loads[i].force_x - reference.loads[i].force_x,
