@@ -105,8 +105,9 @@ TEST(FieldComparison, OneCylinderDifferenceIsSmallAndFallsWithResolution) {
     EXPECT_LT(cylinder.l2[0], 0.025);
     EXPECT_LT(c.find("grid", "fluid bulk").l2[0], 5e-3);
     EXPECT_LT(c.find("particles", "fluid bulk").l2[0], 5e-3);
-    if (previous > 0)
+    if (previous > 0) {
       EXPECT_LT(fluid.l2[0], 0.5 * previous) << "a/dp " << resolution;
+    }
     previous = fluid.l2[0];
     const double scale = mu0 * field * field * a;
     for (const auto& loads : {c.fe_loads, c.sph_loads})
