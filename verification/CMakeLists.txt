@@ -1,14 +1,20 @@
 # verification/: independent reference solutions (reference/), study drivers (studies/,
 # one file per `./magchain verify NAME`), and benchmarks (bench/).
 file(GLOB MAGCHAIN_REFERENCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+list(FILTER MAGCHAIN_REFERENCE_SOURCES EXCLUDE REGEX "/stokes_[^/]*\\.cpp$")
 add_library(magchain_reference STATIC ${MAGCHAIN_REFERENCE_SOURCES})
 target_include_directories(magchain_reference PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(magchain_reference PUBLIC Eigen3::Eigen)
 target_compile_options(magchain_reference PRIVATE -O2)
+# The Stokes-flow cylinder reference is a deal.II program of its own (no SPH, no fem/);
+# deal_ii_setup_target uses the plain target_link_libraries signature, hence its own target.
+add_library(magchain_stokes_reference STATIC ${CMAKE_CURRENT_SOURCE_DIR}/reference/stokes_cylinder.cpp)
+target_include_directories(magchain_stokes_reference PUBLIC ${CMAKE_SOURCE_DIR})
+deal_ii_setup_target(magchain_stokes_reference)
 
 file(GLOB MAGCHAIN_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cpp)
 add_executable(magchain-verify main.cpp results_table.cpp case_runner.cpp ${MAGCHAIN_STUDY_SOURCES})
-target_link_libraries(magchain-verify magchain_core magchain_reference)
+target_link_libraries(magchain-verify magchain_core magchain_reference magchain_stokes_reference)
 deal_ii_setup_target(magchain-verify)
 
 if(benchmark_FOUND)

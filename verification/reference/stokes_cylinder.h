@@ -1,0 +1,80 @@
+#pragma once
+// Independent Stokes-flow reference for a rigid circular cylinder (radius a, centre c) in a
+// plane Couette channel [0, L] x [0, H], periodic in x, walls at y = 0 and y = H moving at
+// -U and +U (shear rate gdot = 2U/H), cylinder at the centre (L/2, H/2). No SPH code: a
+// deal.II Taylor-Hood (Q_k/Q_{k-1}) solve of
+//   -div sigma = 0,  div u = 0,  sigma = -p I + eta (grad u + grad u^T)
+// on the fluid region (channel minus the disc), mesh from GridGenerator::plate_with_a_hole
+// (graded towards the circle for weak confinement, see make_channel_mesh; needs 4a < H, L),
+// the circle carried by a SphericalManifold, MappingQ(k), velocity Dirichlet on walls and
+// circle (rigid rotation Omega e_z x (x - c)), one pressure DoF pinned (the x-periodic
+// channel has no imposed pressure drop), SparseDirectUMFPACK.
+//
+// By symmetry the centred cylinder does not translate; by linearity its free rotation is
+//   Omega* = -T0 / T1,   T0: torque with the cylinder held still and the walls moving,
+//                        T1: torque with the walls still and the cylinder at Omega = 1,
+// and the reported ratio is Omega* / (-gdot / 2) (1 in unbounded shear).
+//
+// Torque on the cylinder (per unit depth, z component, counter-clockwise positive):
+//   boundary form  T = oint (x - c) x (sigma n) ds,  n the cylinder's outward normal;
+//   volume form    T = -int_fluid sigma(u_h, p_h) : grad v_h dx, v_h the FE function equal
+//                  to the rigid rotation e_z x (x - c) at the circle's DoFs and 0 at all
+//                  others (the weak residual, or reaction, form; it converges faster).
+// Sign convention: a cylinder turning at Omega in fluid at rest feels T = -4 pi eta a^2
+// Omega (unbounded, the 2D rotlet), T = -4 pi eta Omega a^2 R^2 / (R^2 - a^2) inside a fixed
+// concentric circle of radius R.
+#include <vector>
+
+namespace magchain::reference {
+
+struct StokesOptions {
+  unsigned int degree = 2;         // velocity degree k (pressure k - 1), k >= 2
+  unsigned int refinements = 3;    // global refinements of the coarse mesh
+  unsigned int mapping_degree = 0; // 0: same as degree (at least 2)
+};
+
+struct StokesTorque {
+  double boundary = 0; // oint (x - c) x (sigma n) ds
+  double volume = 0;   // -int sigma : grad v_h dx (reaction form)
+};
+
+struct StokesCylinderResult {
+  StokesTorque walls_moving;     // T0: cylinder held still, walls at -U / +U
+  StokesTorque cylinder_turning; // T1: walls still, cylinder at Omega = 1
+  double ratio = 0;              // Omega* / (-gdot/2) from the volume torques
+  double ratio_boundary = 0;     // the same from the boundary torques
+  unsigned int cells = 0;
+  unsigned int dofs = 0;
+  double wall_time_s = 0;
+};
+
+/// Channel of height H and period L (SI), cylinder radius a at its centre, viscosity eta,
+/// walls at -/+ U with U = gdot H / 2 (gdot = 1 1/s): both solves on one factorisation.
+StokesCylinderResult solve_channel_cylinder(double radius, double height, double length,
+                                            double viscosity, const StokesOptions& options);
+
+/// Omega* / (-gdot/2) for a centred torque-free cylinder, confinement 2a/H and L/H given
+/// (independent of a and eta). Defaults: Q3/Q2, 2 refinements: about 1e-6 relative error
+/// at 2a/H = 0.25 and 0.125, L = H, in about a second.
+double free_rotation_ratio(double confinement_2a_over_H, double length_over_H,
+                           unsigned int refinements = 2, unsigned int degree = 3);
+
+/// Concentric annulus a < r < R (GridGenerator::hyper_shell): the inner cylinder turns at
+/// Omega, the outer circle at Omega_outer. Torque on the inner cylinder.
+struct AnnulusResult {
+  StokesTorque torque;
+  unsigned int cells = 0;
+  unsigned int dofs = 0;
+};
+AnnulusResult solve_annulus(double inner_radius, double outer_radius, double viscosity,
+                            double omega_inner, double omega_outer, const StokesOptions& options);
+
+/// Exact torque on the inner cylinder of the annulus (u_theta = A r + B / r):
+///   T = -4 pi eta a^2 R^2 (Omega_inner - Omega_outer) / (R^2 - a^2).
+double annulus_exact_torque(double inner_radius, double outer_radius, double viscosity,
+                            double omega_inner, double omega_outer);
+
+/// The unbounded 2D rotlet: T = -4 pi eta a^2 Omega.
+double unbounded_rotlet_torque(double radius, double viscosity, double omega);
+
+} // namespace magchain::reference
