@@ -54,8 +54,10 @@ StokesCylinderResult solve_channel_cylinder(double radius, double height, double
                                             double viscosity, const StokesOptions& options);
 
 /// Omega* / (-gdot/2) for a centred torque-free cylinder, confinement 2a/H and L/H given
-/// (independent of a and eta). Defaults: Q3/Q2, 2 refinements: about 1e-6 relative error
-/// at 2a/H = 0.25 and 0.125, L = H, in about a second.
+/// (independent of a and eta), volume torques. Defaults: Q3/Q2, 2 refinements: relative
+/// error 1e-6 at 2a/H = 0.25 (7k DoFs, under a second) and 3e-8 at 0.125 (34k DoFs, a few
+/// seconds); needs H, L > 4a. Values (./magchain verify stokes-cylinder):
+/// 0.9711283 at 2a/H = 0.25, 0.9928269 at 0.125 (L = H); 1 - ratio -> 0.458 (2a/H)^2.
 double free_rotation_ratio(double confinement_2a_over_H, double length_over_H,
                            unsigned int refinements = 2, unsigned int degree = 3);
 

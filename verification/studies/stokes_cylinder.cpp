@@ -105,7 +105,8 @@ int run_stokes_cylinder(const StudyOptions& options) {
       "deal.II Taylor-Hood Q_k/Q_(k-1), degree = k, MappingQ(k), plate_with_a_hole mesh "
       "(square of half-side min(L, H)/4 around the circle, graded towards it for weak "
       "confinement), refinements = global refinements, UMFPACK. The unbounded trend is "
-      "1 - ratio = 0.46 (2a/H)^2 for L = H. Checks (tests/reference/"
+      "1 - ratio = 0.462 (2a/H)^2 at 2a/H = 0.25 and 0.458 (2a/H)^2 as 2a/H -> 0 (L = H). Checks "
+      "(tests/reference/"
       "test_stokes_cylinder.cpp): the annulus a < r < R against the exact torque "
       "-4 pi eta Omega a^2 R^2 / (R^2 - a^2), rigid co-rotation exerts no torque, the "
       "channel T1 tends to the rotlet -4 pi eta a^2 as H grows, independence of a and eta.");
