@@ -20,6 +20,7 @@ void sum_thread_loads(const std::vector<BodyLoad>& scratch, int threads,
       loads[b].force_x += scratch[bodies * t + b].force_x;
       loads[b].force_y += scratch[bodies * t + b].force_y;
       loads[b].torque += scratch[bodies * t + b].torque;
+      loads[b].viscous_coupling += scratch[bodies * t + b].viscous_coupling;
     }
   }
 }
@@ -230,6 +231,7 @@ void symmetric_pair_sums(ParticleArrays& p, const CellList& cells, const Kernel&
   const double* __restrict density = p.density.data();
   double* __restrict background_x = p.transport_ax.data(); // sum V_i V_j grad W (scaled later)
   double* __restrict background_y = p.transport_ay.data();
+  double* __restrict coupling = p.viscous_coupling.data();
   const bool corrected = viscous.corrected;
   const double two_eta = 2.0 * viscous.viscosity;
   const double regularisation = 0.01 * viscous.smoothing_length * viscous.smoothing_length;
@@ -239,7 +241,7 @@ void symmetric_pair_sums(ParticleArrays& p, const CellList& cells, const Kernel&
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t i = 0; i < n; ++i)
     force_x[i] = force_y[i] = continuity[i] = moment[i] = lever[i] = background_x[i] =
-        background_y[i] = 0.0;
+        background_y[i] = coupling[i] = 0.0;
 
   // Pairs of cells in rows cy..cy+reach are touched from row cy: strips of `reach`
   // rows, even strips first, then odd ones, never write to the same particle at once.
@@ -261,7 +263,7 @@ void symmetric_pair_sums(ParticleArrays& p, const CellList& cells, const Kernel&
         const double rho_i = Transport ? density[i] : 0.0;
         const double fluid_i = kind[i] == 0 ? 1.0 : 0.0;
         double fx_i = 0, fy_i = 0, continuity_i = 0, moment_i = 0, lever_i = 0;
-        double background_x_i = 0, background_y_i = 0;
+        double background_x_i = 0, background_y_i = 0, coupling_i = 0;
         const double boundary_i = 1.0 - fluid_i;
         const std::uint32_t cell = cells.cell_of_particle(i);
         const CellList::NeighbourSpan* spans = cells.forward_spans(cell);
@@ -270,7 +272,7 @@ void symmetric_pair_sums(ParticleArrays& p, const CellList& cells, const Kernel&
           const std::uint32_t j_begin = k == 0 ? i + 1 : cells.span_begin(spans[k]);
           const std::uint32_t j_end = cells.span_end(spans[k]);
 #pragma omp simd simdlen(4) reduction(+ : fx_i, fy_i, continuity_i, moment_i, lever_i,          \
-                                               background_x_i, background_y_i)
+                                               background_x_i, background_y_i, coupling_i)
           for (std::uint32_t j = j_begin; j < j_end; ++j) {
             const double dx = xs - x[j];
             const double dy = yi - y[j];
@@ -317,6 +319,11 @@ void symmetric_pair_sums(ParticleArrays& p, const CellList& cells, const Kernel&
               background_x[j] -= pair * f * dx;
               background_y[j] -= pair * f * dy;
             }
+            // viscous pair coefficient (BodyLoad::viscous_coupling for boundary particles;
+            // FluidRateSummary::max_viscous_rate for fluid ones, where a boundary neighbour
+            // counts twice: its no-slip ghost velocity moves against the fluid's)
+            coupling_i -= (1.0 + fluid_i * (1.0 - fluid_j)) * pair * viscous_term;
+            coupling[j] -= (1.0 + fluid_j * (1.0 - fluid_i)) * pair * viscous_term;
             fx_i += pair_fx;
             fy_i += pair_fy;
             force_x[j] -= pair_fx;
@@ -336,6 +343,7 @@ void symmetric_pair_sums(ParticleArrays& p, const CellList& cells, const Kernel&
         lever[i] += lever_i;
         background_x[i] += background_x_i;
         background_y[i] += background_y_i;
+        coupling[i] += coupling_i;
       }
     }
   }
@@ -369,8 +377,8 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
   const std::size_t bodies = loads.size();
   scratch.assign(bodies * threads, BodyLoad{});
   const double length = cells.length();
-  double max_a2 = 0, max_v2 = 0;
-#pragma omp parallel if (parallel) reduction(max : max_a2, max_v2)
+  double max_a2 = 0, max_v2 = 0, max_viscous_rate = 0;
+#pragma omp parallel if (parallel) reduction(max : max_a2, max_v2, max_viscous_rate)
   {
     BodyLoad* mine = &scratch[bodies * omp_get_thread_num()];
 #pragma omp for schedule(static)
@@ -388,6 +396,7 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
         p.transport_ax[i] = transport.enabled() ? transport_scale * p.transport_ax[i] : 0.0;
         p.transport_ay[i] = transport.enabled() ? transport_scale * p.transport_ay[i] : 0.0;
         const double a2 = ax * ax + ay * ay, v2 = ux[i] * ux[i] + uy[i] * uy[i];
+        max_viscous_rate = std::max(max_viscous_rate, p.viscous_coupling[i] / p.mass[i]);
         max_a2 = a2 > max_a2 ? a2 : max_a2;
         max_v2 = v2 > max_v2 ? v2 : max_v2;
       } else {
@@ -402,6 +411,7 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
         load.force_x += force_x[i];
         load.force_y += force_y[i];
         load.torque += rx * force_y[i] - ry * force_x[i] + lever[i];
+        load.viscous_coupling += p.viscous_coupling[i];
       }
     }
   }
@@ -409,6 +419,7 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
   FluidRateSummary summary;
   summary.max_acceleration = std::sqrt(max_a2);
   summary.max_speed = std::sqrt(max_v2);
+  summary.max_viscous_rate = max_viscous_rate;
   if (!std::isfinite(max_a2) || !std::isfinite(max_v2)) {
     summary.finite = false;
     for (std::size_t i = 0; i < n; ++i)

@@ -44,9 +44,14 @@ namespace magchain::sph {
 
 struct FluidRateSummary {
   double max_acceleration = 0; // max |a_i| over fluid particles [m/s^2]
-  double max_speed = 0;        // max |v_i| over fluid particles [m/s]
-  bool finite = true;          // false if a rate is NaN or infinite
-  std::size_t first_bad = 0;   // index of a fluid particle with a non-finite rate
+  // max over fluid particles of sum_j V_i V_j 2 eta |G_ij| c_ij / m_i [1/s], boundary
+  // neighbours counted twice (their ghost velocity mirrors the fluid's): the diagonal of
+  // the viscous operator, an upper bound; an explicit step needs dt x this below about 1
+  // (symmetric form only)
+  double max_viscous_rate = 0;
+  double max_speed = 0;      // max |v_i| over fluid particles [m/s]
+  bool finite = true;        // false if a rate is NaN or infinite
+  std::size_t first_bad = 0; // index of a fluid particle with a non-finite rate
 };
 
 struct TransportVelocity {

@@ -27,6 +27,7 @@ void ParticleArrays::resize(std::size_t n) {
                   &shift_vy,
                   &transport_ax,
                   &transport_ay,
+                  &viscous_coupling,
                   &current_volume,
                   &force_x,
                   &force_y,
@@ -57,7 +58,7 @@ void ParticleArrays::push_back(double px, double py, double pvx, double pvy, dou
   inverse_viscous_moment_next.push_back(1.0);
   current_volume.push_back(pvolume);
   for (auto* a : {&force_x, &force_y, &continuity_sum, &moment_sum, &lever_torque, &shift_vx,
-                  &shift_vy, &transport_ax, &transport_ay})
+                  &shift_vy, &transport_ax, &transport_ay, &viscous_coupling})
     a->push_back(0.0);
   for (auto* a : {&density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy, &ax, &ay,
                   &drho_dt})

@@ -37,6 +37,7 @@ struct ParticleArrays {
   std::vector<double> moment_sum;       // sum_j V_j r_ij^2 G_ij
   std::vector<double> lever_torque;     // boundary: sum over fluid j of (r_j - r_i) x F_i,j
   std::vector<double> transport_ax, transport_ay; // background-pressure acceleration b_i
+  std::vector<double> viscous_coupling;           // boundary: sum of fluid pair coefficients
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);

@@ -24,6 +24,11 @@ struct RigidDisplacement {
 /// Force [N/m] and torque about the body centre [N m/m] that the fluid exerts on a body.
 struct BodyLoad {
   double force_x = 0, force_y = 0, torque = 0;
+  // Sum over the fluid-body pairs of the viscous pair coefficient V_i V_j 2 eta |G_ij| c_ij
+  // [N s/m^2]: the load changes by about -2 x this per unit change of the body velocity
+  // within one step (the no-slip ghost velocity mirrors the body's), the stiffness that
+  // bounds an explicit body update (dt 2 K / m < 2).
+  double viscous_coupling = 0;
 };
 
 } // namespace magchain::sph

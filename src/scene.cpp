@@ -236,8 +236,11 @@ Scene parse_scene(ParameterHandler& prm) {
       automatic_background ? -1.0
                            : quantity(prm, "SPH", "background pressure", Dimension::dimensionless);
   scene.sph.cfl_number = quantity(prm, "SPH", "CFL number", Dimension::dimensionless);
+  const bool automatic_viscous_factor = prm.get("viscous time step factor") == "auto";
   scene.sph.viscous_time_step_factor =
-      quantity(prm, "SPH", "viscous time step factor", Dimension::dimensionless);
+      automatic_viscous_factor
+          ? 0.125
+          : quantity(prm, "SPH", "viscous time step factor", Dimension::dimensionless);
   scene.sph.corrected_viscosity = prm.get("viscous operator") == "corrected morris";
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
   prm.leave_subsection();
@@ -326,6 +329,16 @@ Scene parse_scene(ParameterHandler& prm) {
   // delta rho c^2): 0.02 already lets voids open next to a rotating cylinder (verify
   // free-cylinder). In the equation of state it adds a spurious stress from particle
   // disorder, measured by verify table1-sensitivity and verify free-cylinder.
+  // Viscous time step auto: 0.125 h^2/nu, halved for free cylinders in a field. Magnetic
+  // attraction closes gaps below dp, and a fluid particle next to them has mostly body
+  // neighbours, whose no-slip ghost velocity moves against its own: that doubles their
+  // share of the viscous operator's diagonal. dt x that diagonal (summary.json
+  // viscous_number_max) reached 1.11 in the Table 1 chain at Mn = 0.016 with 0.125, and
+  // two cylinders there began to counter-rotate at +/-5 rad/s at t = 0.63 s; with 0.0625
+  // none did (verification/results/table1.md, README "Table 1").
+  if (automatic_viscous_factor && scene.particles.count() > 0 && !scene.particles.fixed &&
+      (scene.magnetics.mason_number > 0 || scene.magnetics.applied_field > 0))
+    scene.sph.viscous_time_step_factor = 0.0625;
   if (automatic_background)
     scene.sph.background_pressure =
         scene.particles.count() > 0 && !scene.sph.transport_velocity ? 0.05 : 0.0;
@@ -519,7 +532,9 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "Background pressure p_t of the transport velocity as a fraction of "
                     "rho0 c^2 (Adami et al. 2013 use p_t = rho0 c^2)");
   prm.declare_entry("CFL number", "0.25", Anything(), "dt <= CFL h / (c + |v|max)");
-  prm.declare_entry("viscous time step factor", "0.125", Anything(), "dt <= factor h^2 / nu");
+  prm.declare_entry("viscous time step factor", "auto", Anything(),
+                    "dt <= factor h^2 / nu; auto = 0.125, 0.0625 for free cylinders in a "
+                    "magnetic field (gaps below dp stiffen the viscous coupling)");
   prm.declare_entry("viscous operator", "corrected morris", Selection("corrected morris|morris"),
                     "morris: Morris et al. (1997); corrected morris: scaled by the discrete "
                     "second moment of the kernel (exact flux for linear velocity fields)");

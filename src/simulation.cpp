@@ -258,6 +258,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   };
   auto last_checkpoint = std::chrono::steady_clock::now();
   ProgressReporter progress(total_steps * dt, scene.output.progress_interval);
+  const long first_step_of_run = step;
   for (; step < total_steps; ++step) {
     const double t = step * dt;
     flow.wall_motions(t, motions);
@@ -266,6 +267,12 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     {
       dealii::TimerOutput::Scope scope(timer, "SPH fluid: rates");
       problem = solver.evaluate(motions);
+    }
+    if (problem.ok) {
+      const double viscous_number = dt * solver.last_rates().max_viscous_rate;
+      if (step == first_step_of_run)
+        result.viscous_number_initial = viscous_number;
+      result.viscous_number_max = std::max(result.viscous_number_max, viscous_number);
     }
     if (problem.ok && cylinder_count > 0) {
       // Loads at t_n: hydrodynamic (the pair forces' reaction), magnetic, contact.
@@ -295,6 +302,22 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
                                     : sph::CylinderForce{};
         l.contact = {contact[k][0], contact[k][1], 0.0};
         const double mass = cylinders[k].mass;
+        {
+          // Stiffness of the explicit body update (BodyLoad::viscous_coupling), plus that of
+          // the traction correction for the rotation.
+          const double a = scene.particles.radius;
+          const double rotational =
+              dt *
+              (2.0 * hydro.viscous_coupling * a * a + 2.0 * M_PI * scene.fluid.viscosity * a * a) /
+              cylinders[k].moment_of_inertia;
+          const double translational = dt * 2.0 * hydro.viscous_coupling / mass;
+          if (step == first_step_of_run)
+            result.rotational_coupling_initial =
+                std::max(result.rotational_coupling_initial, rotational);
+          result.rotational_coupling_max = std::max(result.rotational_coupling_max, rotational);
+          result.translational_coupling_max =
+              std::max(result.translational_coupling_max, translational);
+        }
         total_loads[k] = {l.hydrodynamic.force_x + l.magnetic.force_x + l.contact.force_x +
                               mass * solver.fluid().body_force_x,
                           l.hydrodynamic.force_y + l.magnetic.force_y + l.contact.force_y +
@@ -452,6 +475,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       .set("H_over_dp", static_cast<long>(flow.lattice.cells_y));
   summary.set("speed_of_sound", flow.speed_of_sound).set("time_step", dt);
   summary.set("steps", result.steps).set("simulated_time", t_final);
+  summary.set("viscous_number_initial", result.viscous_number_initial)
+      .set("viscous_number_max", result.viscous_number_max);
   if (cylinder_count > 0) {
     result.cylinders = flow.cylinders.cylinders();
     result.chain = chain_shape(result.cylinders, initial_centres);
@@ -469,6 +494,9 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         .set("smallest_gap_over_dp", smallest_gap / flow.spacing);
     cylinders.set("contact_range", flow.contact.range)
         .set("contact_force_scale", flow.contact.force_scale);
+    cylinders.set("rotational_coupling_initial", result.rotational_coupling_initial)
+        .set("rotational_coupling_max", result.rotational_coupling_max)
+        .set("translational_coupling_max", result.translational_coupling_max);
     JsonObject magnetics;
     magnetics.set("solver", magnetic.solver_name()).set("method", magnetic.method());
     magnetics.set("applied_field", scene.magnetics.applied_field);

@@ -36,7 +36,12 @@ struct RunResult {
   // Cylinders (when the scene has them): final state and chain shape.
   std::vector<sph::RigidCylinder> cylinders;
   ChainShape chain;
-  double smallest_gap = 0;     // smallest surface gap seen (pairs and walls) [m]
+  double smallest_gap = 0; // smallest surface gap seen (pairs and walls) [m]
+  // Explicit body-coupling numbers dt 2 K a^2 / I (rotation) and dt 2 K / m (translation),
+  // K = BodyLoad::viscous_coupling: at the first step and the largest seen.
+  double rotational_coupling_initial = 0, rotational_coupling_max = 0;
+  double translational_coupling_max = 0;
+  double viscous_number_initial = 0, viscous_number_max = 0; // dt x max_viscous_rate
   long magnetic_solves = 0;    // field solves (the rest of the steps held the forces)
   double magnetic_time_s = 0;  // wall time in the magnetic solver
   std::string magnetic_method; // e.g. fe-volume, sph-ring

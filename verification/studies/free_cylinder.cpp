@@ -1,16 +1,18 @@
 // ./magchain verify free-cylinder [--quick]: a neutrally buoyant, torque-free cylinder at
 // the centre of a sheared channel (cases/free_cylinder_shear.prm). Its mean rotation rate
-// over the run, -theta(t_end) / t_end, against the fluid's -gdot/2 (the unbounded Stokes
-// value; confinement 2a/H slows a real cylinder a little), and its drift from the centre,
-// at several resolutions a/dp and two confinements.
+// over the run, -theta(t_end) / t_end, over -gdot/2, against the Stokes-flow value of the
+// same confined periodic cell (verification/reference/stokes_cylinder.h), and its drift
+// from the centre, at several resolutions a/dp and two confinements.
 #include "src/scene.h"
 #include "src/simulation.h"
 #include "verification/case_runner.h"
+#include "verification/reference/stokes_cylinder.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
 
 #include <cmath>
 #include <iostream>
+#include <map>
 
 namespace magchain::verification {
 namespace {
@@ -42,6 +44,12 @@ int run_free_cylinder(const StudyOptions& options) {
         cases.push_back({r, cell, pb, false});
   }
   const double a = 0.00125, gdot = 1.0, end_strain = 3.0;
+  // Stokes-flow free rotation ratio of the same confined, periodic cell (deal.II Taylor-Hood,
+  // verification/reference/stokes_cylinder.h, converged to 1e-6): 0.9711283 at 2a/H = 1/4.
+  std::map<double, double> stokes_ratio;
+  for (const auto& c : cases)
+    if (!stokes_ratio.count(c.cell_over_a))
+      stokes_ratio[c.cell_over_a] = reference::free_rotation_ratio(2.0 / c.cell_over_a, 1.0);
   ResultsTable table("free-cylinder", {"a_over_dp", "confinement_2a_over_H", "transport_velocity",
                                        "background_pressure", "rotation_ratio", "reference",
                                        "error_percent", "drift_over_a", "speed_over_U", "particles",
@@ -75,7 +83,7 @@ int run_free_cylinder(const StudyOptions& options) {
                  c.transport_velocity ? "1" : "0",
                  ResultsTable::number(c.background_pressure),
                  "nan",
-                 "1",
+                 ResultsTable::number(stokes_ratio.at(c.cell_over_a), 7),
                  "nan",
                  "nan",
                  "nan",
@@ -95,8 +103,8 @@ int run_free_cylinder(const StudyOptions& options) {
                c.transport_velocity ? "1" : "0",
                ResultsTable::number(c.background_pressure),
                ResultsTable::number(ratio, 5),
-               "1",
-               ResultsTable::number(100 * (ratio - 1), 3),
+               ResultsTable::number(stokes_ratio.at(c.cell_over_a), 7),
+               ResultsTable::number(100 * (ratio / stokes_ratio.at(c.cell_over_a) - 1), 3),
                ResultsTable::number(drift, 3),
                ResultsTable::number(speed, 3),
                std::to_string(r.particles),
@@ -115,8 +123,9 @@ int run_free_cylinder(const StudyOptions& options) {
   table.write(options.results_directory, "Free cylinder in steady shear", command,
               "cases/free_cylinder_shear.prm: Re_p = 0.05, H = L, cylinder at the centre, "
               "started at rest in the linear shear profile; rotation_ratio = mean rotation "
-              "rate over gdot t = 3 divided by -gdot/2 (reference 1: unbounded Stokes flow; a "
-              "confined cylinder turns slightly slower). drift: distance of the centre from "
+              "rate over gdot t = 3 divided by -gdot/2; reference: the Stokes-flow ratio of the "
+              "same periodic confined cell (./magchain verify stokes-cylinder). drift: distance of "
+              "the centre from "
               "the channel centre at the end, speed: its speed over the wall speed. A row of nan: "
               "the run went unstable (time step collapse at a fluid particle next to the "
               "cylinder). transport_velocity: SPH/transport velocity (1 = on, the default with "

@@ -132,9 +132,8 @@ int run_table1_sensitivity(const StudyOptions& options) {
                                          {"Contact/range", "0.0333333 mm"},
                                          {"Contact/range", "0.133333 mm"},
                                          {"Contact/strength", "300"},
-                                         {"SPH/transport pressure", "0.5"},
-                                         {"SPH/transport pressure", "2"},
-                                         {"SPH/transport velocity", "off"},
+                                         {"SPH/background pressure", "0.01"},
+                                         {"SPH/background pressure", "0.02"},
                                          {"Magnetics/re-solve distance", "0.003"},
                                          {"Magnetics/re-solve distance", "0.03"}};
   const std::vector<double> masons =
@@ -159,10 +158,11 @@ int run_table1_sensitivity(const StudyOptions& options) {
   const std::string notes =
       "cases/table1_chain8.prm at a/dp = 6 with FE magnetics, one parameter changed per row "
       "(baseline: Contact/range = a/18.75 = 0.0667 mm, Contact/strength = 100, "
-      "SPH/transport velocity on with SPH/transport pressure = rho c^2, Magnetics/re-solve "
-      "distance = 0.01 a). SPH/transport velocity = off: particles move with v and the "
-      "equation of state has the background pressure 0.05 rho c^2 (the default before the "
-      "transport velocity). sigma* over the last 0.5 of gdot t = 3.";
+      "Magnetics/re-solve distance = 0.01 a) with the former particle transport: "
+      "SPH/transport velocity = off, the background pressure 0.05 rho c^2 in the equation "
+      "of state, SPH/viscous time step factor = 0.125 (pinned, so that the rows stay "
+      "reproducible; the sensitivity around the transport velocity is still to be run). "
+      "sigma* over the last 0.5 of gdot t = 3.";
   auto write = [&](ResultsTable& t) {
     t.write(options.results_directory, "Table 1 chain: sensitivity to model parameters", command,
             notes);
@@ -172,8 +172,11 @@ int run_table1_sensitivity(const StudyOptions& options) {
       [&](std::size_t k, std::mutex& mutex) {
         const Run& run = runs[k];
         std::vector<std::string> overrides = {
-            "Magnetics/solver=fe", "Magnetics/Mason number=" + ResultsTable::number(run.mason),
+            "Magnetics/solver=fe",
+            "Magnetics/Mason number=" + ResultsTable::number(run.mason),
             "SPH/particles per radius=6",
+            "SPH/transport velocity=off",
+            "SPH/viscous time step factor=0.125",
             "Output/directory=build/verification/table1-sensitivity/run" + std::to_string(k)};
         if (run.variant.parameter != "baseline")
           overrides.push_back(run.variant.parameter + "=" + run.variant.value);
