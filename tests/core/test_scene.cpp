@@ -41,6 +41,34 @@ TEST(Scene, MasonNumberSetsAppliedField) {
   EXPECT_NEAR(scene.dimensionless().mason, 0.16, 1e-12);
 }
 
+TEST(Scene, ParticleTransportAndTimeStepDefaultsFollowTheScene) {
+  // Plain channel: particles move with v, no background pressure, dt <= 0.125 h^2/nu.
+  const Scene plain = read_scene_from_string("");
+  EXPECT_FALSE(plain.sph.transport_velocity);
+  EXPECT_EQ(plain.sph.background_pressure, 0.0);
+  EXPECT_EQ(plain.sph.viscous_time_step_factor, 0.125);
+  // Cylinders: transport velocity, no background pressure; the step halves only for
+  // free cylinders in a field (gaps below dp).
+  const std::string cylinder =
+      "subsection Particles\n set centers = 0.005, 0.0125\n set susceptibility = 1\nend\n";
+  const Scene unmagnetised = read_scene_from_string(cylinder);
+  EXPECT_TRUE(unmagnetised.sph.transport_velocity);
+  EXPECT_EQ(unmagnetised.sph.background_pressure, 0.0);
+  EXPECT_EQ(unmagnetised.sph.viscous_time_step_factor, 0.125);
+  const Scene chain = read_scene_from_string(cylinder, {"Magnetics/Mason number=0.16"});
+  EXPECT_EQ(chain.sph.viscous_time_step_factor, 0.0625);
+  const Scene fixed =
+      read_scene_from_string(cylinder, {"Magnetics/Mason number=0.16", "Particles/fixed=true"});
+  EXPECT_EQ(fixed.sph.viscous_time_step_factor, 0.125);
+  const Scene chosen = read_scene_from_string(
+      cylinder, {"Magnetics/Mason number=0.16", "SPH/viscous time step factor=0.1"});
+  EXPECT_EQ(chosen.sph.viscous_time_step_factor, 0.1);
+  // The former model on request: background pressure 0.05 rho c^2 in the equation of state.
+  const Scene former = read_scene_from_string(cylinder, {"SPH/transport velocity=off"});
+  EXPECT_FALSE(former.sph.transport_velocity);
+  EXPECT_EQ(former.sph.background_pressure, 0.05);
+}
+
 namespace {
 std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
   try {
