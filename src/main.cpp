@@ -1,12 +1,15 @@
-// magchain command line: run | forces (verify and test are dispatched by ./magchain).
+// magchain command line: run | forces | fields | sweep (verify and test are dispatched by
+// ./magchain).
 #include "field_comparison.h"
 #include "forces_command.h"
 #include "input_error.h"
 #include "scene.h"
 #include "simulation.h"
+#include "sweep.h"
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,6 +21,7 @@ const char* usage_text =
     "       magchain run --resume DIR   (continue a stopped run from DIR/checkpoint.bin)\n"
     "       magchain forces CASE.prm [--solver fe|sph|both] [--set ...]\n"
     "       magchain fields CASE.prm [--output DIR] [--grid POINTS_PER_RADIUS] [--set ...]\n"
+    "       magchain sweep SWEEP.prm [--jobs N] [--rank R --ranks S] [--gather] [--dry-run]\n"
     "       magchain parameters   (every scene parameter with its default and meaning)\n";
 
 struct CommandLine {
@@ -82,6 +86,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    if (argc >= 2 && std::string(argv[1]) == "sweep") {
+      // Each case runs as a child process of this very executable.
+      std::error_code error;
+      std::string self = std::filesystem::read_symlink("/proc/self/exe", error).string();
+      if (error)
+        self = argv[0];
+      return magchain::sweep_command(argc, argv, self);
+    }
     const CommandLine line = parse_command_line(argc, argv);
     if (line.command == "run" && !line.resume_directory.empty())
       return magchain::resume_simulation(line.resume_directory);

@@ -205,8 +205,11 @@ Scene parse_scene(ParameterHandler& prm) {
       quantity(prm, "Magnetics", "applied field", Dimension::magnetic_field);
   scene.magnetics.vacuum_permeability =
       quantity(prm, "Magnetics", "vacuum permeability", Dimension::permeability);
+  // "inf": no field (Mn -> infinity), so that a sweep over Mn may include the H0 = 0 case.
+  const bool infinite_mason = prm.get("Mason number") == "inf";
   scene.magnetics.mason_number =
-      quantity(prm, "Magnetics", "Mason number", Dimension::dimensionless);
+      infinite_mason ? std::numeric_limits<double>::infinity()
+                     : quantity(prm, "Magnetics", "Mason number", Dimension::dimensionless);
   scene.magnetics.wall_condition = prm.get("wall condition");
   scene.magnetics.resolve_distance =
       quantity(prm, "Magnetics", "re-solve distance", Dimension::dimensionless);
@@ -344,7 +347,9 @@ Scene parse_scene(ParameterHandler& prm) {
         scene.particles.count() > 0 && !scene.sph.transport_velocity ? 0.05 : 0.0;
   if (scene.magnetics.mason_number < 0)
     throw InputError("Magnetics/Mason number must be >= 0 (0 = use Magnetics/applied field)");
-  if (scene.magnetics.mason_number > 0) {
+  if (std::isinf(scene.magnetics.mason_number)) {
+    scene.magnetics.applied_field = 0;
+  } else if (scene.magnetics.mason_number > 0) {
     if (scene.particles.susceptibility.empty() || scene.particles.susceptibility[0] == 0)
       throw InputError(
           "Magnetics/Mason number needs cylinders with a non-zero Particles/susceptibility");
@@ -496,7 +501,7 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.declare_entry("applied field", "0", Anything(), "Uniform applied field H0 along y [A/m]");
   prm.declare_entry("vacuum permeability", "4e-7 pi", Anything(), "mu0 [H/m]");
   prm.declare_entry("Mason number", "0", Anything(),
-                    "If > 0: Mn = gdot0 eta0 / (mu0 bhat^2 H0^2) sets H0 (eq. 8)");
+                    "If > 0: Mn = gdot0 eta0 / (mu0 bhat^2 H0^2) sets H0 (eq. 8); inf: no field");
   prm.declare_entry("wall condition", "dirichlet", Selection("dirichlet"),
                     "Channel walls: phi = 0 at y = 0 and phi = H0 H at y = H");
   prm.declare_entry("re-solve distance", "0.005", Anything(),

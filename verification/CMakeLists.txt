@@ -15,6 +15,9 @@ deal_ii_setup_target(magchain_stokes_reference)
 file(GLOB MAGCHAIN_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cpp)
 add_executable(magchain-verify main.cpp results_table.cpp case_runner.cpp ${MAGCHAIN_STUDY_SOURCES})
 target_link_libraries(magchain-verify magchain_core magchain_reference magchain_stokes_reference)
+# verify saos runs its cases as `magchain run` child processes.
+target_compile_definitions(magchain-verify PRIVATE MAGCHAIN_BINARY="$<TARGET_FILE:magchain>")
+add_dependencies(magchain-verify magchain)
 deal_ii_setup_target(magchain-verify)
 
 if(benchmark_FOUND)

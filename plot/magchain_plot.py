@@ -1,0 +1,320 @@
+#!/usr/bin/python3
+"""magchain plot: PNG figures of runs, sweeps and verification tables (Debian matplotlib).
+
+  ./magchain plot lissajous RUN_DIR... [--output FILE.png]
+        stress vs strain and vs strain rate over the last analysed period (paper Figs 6, 8, 9, 19)
+  ./magchain plot history RUN_DIR... [--output FILE.png]
+        gamma/gamma0, sigma/max|sigma| and P1's deflection over time (Fig. 14)
+  ./magchain plot chain RUN_DIR... [--output FILE.png] [--length L] [--height H] [--radius a]
+        cylinder positions at gamma = 0 and gamma = gamma0 in the last period (Figs 16, 23)
+  ./magchain plot modulus SWEEP.csv [--x mason|omega|N] [--group re_p|N|H0] [--output FILE.png]
+        |G*|/(eta0 w) and Psi against x, one curve per group (Figs 10, 18, 20)
+  ./magchain plot moduli SWEEP.csv [--x mason|omega] [--group re_p|H0] [--output FILE.png]
+        G'/(eta0 w) and eta'/eta0 against x (Figs 12, 22)
+  ./magchain plot phases SWEEP.csv [--group re_p] [--output FILE.png]
+        Psi^{x-gamma} and Psi^{sigma-x} of P1 against 1/Mn (Fig. 15)
+  ./magchain plot forces [verification/results/sph-vs-fe.csv] [--output FILE.png]
+        relative error of the SPH magnetic force against FE, vs a/dp and vs wall time
+
+SWEEP.csv is the table `magchain sweep` gathers (OUTPUT/sweep.csv) or
+verification/results/saos.csv. Rows with mason = inf (no field) are drawn at the right
+edge of Mn axes as open markers; rows with N = 0 (pure fluid) as a dotted Newtonian line.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def read_summary(run_dir):
+    import json
+
+    path = os.path.join(run_dir, "summary.json")
+    if not os.path.exists(path):
+        sys.exit(f"magchain plot: error: {path} does not exist (run the case first)")
+    with open(path) as f:
+        return json.load(f)
+
+
+def columns(path, names):
+    rows = read_csv(path)
+    return {n: np.array([number(r[n]) for r in rows]) for n in names}
+
+
+def label_of(run_dir, summary):
+    d = summary.get("dimensionless", {})
+    mn = d.get("Mn")
+    mn = "inf" if mn in ("inf", None) else f"{float(mn):.3g}"
+    return f"{os.path.basename(os.path.normpath(run_dir))} (Mn = {mn}, Re_p = {d.get('Re_p', 0):.3g})"
+
+
+def last_period(summary, t):
+    window = summary.get("analysis_window")
+    if window:
+        return (t >= window[0] - 1e-12) & (t <= window[1] + 1e-12)
+    return np.ones_like(t, dtype=bool)
+
+
+def save(fig, output):
+    fig.tight_layout()
+    fig.savefig(output, dpi=130)
+    plt.close(fig)
+    print(f"wrote {output}")
+
+
+def plot_lissajous(args):
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for run in args.inputs:
+        s = read_summary(run)
+        c = columns(os.path.join(run, "stress.csv"),
+                    ["t", "strain", "strain_rate", "sigma_bottom", "sigma_top"])
+        keep = last_period(s, c["t"])
+        sigma = 0.5 * (c["sigma_bottom"] + c["sigma_top"])
+        lab = label_of(run, s)
+        ax1.plot(c["strain"][keep], sigma[keep], label=lab)
+        ax2.plot(c["strain_rate"][keep], sigma[keep], label=lab)
+    ax1.set_xlabel(r"strain $\gamma$ [-]")
+    ax1.set_ylabel(r"wall shear stress $\sigma_{xy}$ [Pa]")
+    ax1.set_title("elastic Lissajous-Bowditch")
+    ax2.set_xlabel(r"strain rate $\dot\gamma$ [1/s]")
+    ax2.set_ylabel(r"wall shear stress $\sigma_{xy}$ [Pa]")
+    ax2.set_title("viscous Lissajous-Bowditch")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.axhline(0, color="k", lw=0.5)
+        ax.axvline(0, color="k", lw=0.5)
+    ax1.legend(fontsize=7)
+    save(fig, args.output or "lissajous.png")
+
+
+def plot_history(args):
+    fig, axes = plt.subplots(len(args.inputs), 1, figsize=(8, 3.2 * len(args.inputs)),
+                             squeeze=False)
+    for ax, run in zip(axes[:, 0], args.inputs):
+        s = read_summary(run)
+        c = columns(os.path.join(run, "stress.csv"),
+                    ["t", "strain", "sigma_bottom", "sigma_top"])
+        sigma = 0.5 * (c["sigma_bottom"] + c["sigma_top"])
+        gamma0 = s["dimensionless"]["gamma0"]
+        ax.plot(c["t"], c["strain"] / gamma0, label=r"$\gamma/\gamma_0$")
+        ax.plot(c["t"], sigma / np.nanmax(np.abs(sigma)),
+                label=r"$\sigma_{xy}/\max|\sigma_{xy}|$")
+        chain_csv = os.path.join(run, "chain.csv")
+        if os.path.exists(chain_csv):
+            ch = columns(chain_csv, ["t", "P1_dx"])
+            # P1 is the bottom cylinder: its affine displacement is -gamma (H/2 - y1).
+            d = -ch["P1_dx"]
+            ax.plot(ch["t"], d / np.nanmax(np.abs(d)),
+                    label=r"$-\Delta x_{P1}/\max|\Delta x_{P1}|$")
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel("normalised [-]")
+        ax.set_title(label_of(run, s), fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    save(fig, args.output or "history.png")
+
+
+def plot_chain(args):
+    from matplotlib.patches import Circle
+
+    fig, axes = plt.subplots(1, 2, figsize=(8, 6), sharey=True)
+    half = 0.5 * args.length
+    for k, run in enumerate(args.inputs):
+        s = read_summary(run)
+        rows = read_csv(os.path.join(run, "cylinders.csv"))
+        stress = columns(os.path.join(run, "stress.csv"), ["t", "strain"])
+        keep = last_period(s, stress["t"])
+        t_win, g_win = stress["t"][keep], stress["strain"][keep]
+        gamma0 = s["dimensionless"]["gamma0"]
+        # gamma = 0 while rising, and gamma = gamma0, in the analysed period.
+        rising = np.where((g_win[:-1] <= 0) & (g_win[1:] > 0))[0]
+        t_zero = t_win[rising[0] + 1] if len(rising) else t_win[0]
+        t_peak = t_win[np.argmax(g_win)]
+        times = np.array(sorted({number(r["t"]) for r in rows}))
+        shade = 0.25 + 0.6 * k / max(1, len(args.inputs) - 1) if len(args.inputs) > 1 else 0.6
+        for ax, target, title in ((axes[0], t_zero, r"$\gamma = 0$"),
+                                  (axes[1], t_peak, r"$\gamma = \gamma_0$")):
+            t_near = times[np.argmin(np.abs(times - target))]
+            for r in rows:
+                if number(r["t"]) != t_near:
+                    continue
+                x = (number(r["x"]) % args.length - half) / half
+                y = number(r["y"]) / args.height
+                ax.add_patch(Circle((x, y), args.radius / half, color=str(1 - shade),
+                                    alpha=0.8, ec="k", lw=0.4,
+                                    label=label_of(run, s) if r["cylinder"] == "1" else None))
+            ax.set_title(f"{title} (t = {t_near:.3f} s, gamma0 = {gamma0:.3g})")
+    for ax in axes:
+        ax.set_xlim(-1, 1)
+        ax.set_ylim(0, 1)
+        ax.set_aspect(args.height / half)
+        ax.set_xlabel(r"$\hat x = (x - L/2)/(L/2)$ [-]")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("y / H [-]")
+    axes[1].legend(fontsize=6, loc="lower right")
+    save(fig, args.output or "chain.png")
+
+
+def group_rows(rows, group):
+    groups = {}
+    for r in rows:
+        if r.get("status", "completed") != "completed":
+            continue
+        groups.setdefault(r.get(group, ""), []).append(r)
+    return groups
+
+
+def draw_vs(ax, rows, x, y, group, scale=1.0):
+    """One curve per group value; Mn = inf at the right edge (open marker)."""
+    groups = group_rows(rows, group)
+    finite_x = [number(r[x]) for r in rows if math.isfinite(number(r[x])) and number(r["N"]) > 0]
+    right = max(finite_x) * 1.6 if finite_x else 1.0
+    for i, (g, members) in enumerate(sorted(groups.items(), key=lambda kv: number(kv[0]))):
+        colour = f"C{i % 10}"
+        fluid = [r for r in members if number(r["N"]) == 0]
+        pts = sorted((number(r[x]), number(r[y]) * scale) for r in members
+                     if number(r["N"]) > 0 and math.isfinite(number(r[x])))
+        name = f"{group} = {g}"
+        if pts:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color=colour, label=name)
+        for r in members:
+            if number(r["N"]) > 0 and math.isinf(number(r[x])):
+                ax.plot([right], [number(r[y]) * scale], "o", mfc="none", color=colour,
+                        label=f"{name}, no field (H0 = 0)")
+                ax.axhline(number(r[y]) * scale, color=colour, ls="--", lw=0.7)
+        for r in fluid:
+            ax.axhline(number(r[y]) * scale, color=colour, ls=":", lw=1.0,
+                       label=f"{name}, Newtonian fluid (no particles)")
+    if x == "mason":
+        ax.set_xscale("log")
+        ax.annotate(r"$Mn\to\infty$", (right, 0), xycoords=("data", "axes fraction"),
+                    ha="center", va="bottom", fontsize=7)
+    ax.grid(alpha=0.3, which="both")
+
+
+AXIS = {"mason": "Mason number Mn [-]", "omega": r"angular frequency $\omega$ [rad/s]",
+        "N": "cylinders per chain N [-]", "re_p": r"particle Reynolds number $Re_p$ [-]"}
+
+
+def plot_modulus(args):
+    rows = read_csv(args.inputs[0])
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
+    draw_vs(ax1, rows, args.x, "G_abs_norm", args.group)
+    draw_vs(ax2, rows, args.x, "psi_deg", args.group)
+    ax1.set_ylabel(r"$|G^*|/(\eta_0\omega)$ [-]")
+    ax2.set_ylabel(r"phase angle $\Psi$ [deg]")
+    ax2.axhline(90, color="k", lw=0.6)
+    for ax in (ax1, ax2):
+        ax.set_xlabel(AXIS.get(args.x, args.x))
+    ax1.legend(fontsize=6)
+    save(fig, args.output or "modulus.png")
+
+
+def plot_moduli(args):
+    rows = read_csv(args.inputs[0])
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
+    draw_vs(ax1, rows, args.x, "G_storage_norm", args.group)
+    draw_vs(ax2, rows, args.x, "eta_dynamic_norm", args.group)
+    ax1.set_ylabel(r"apparent storage modulus $G'/(\eta_0\omega)$ [-]")
+    ax2.set_ylabel(r"dynamic viscosity $\eta'/\eta_0$ [-]")
+    ax1.axhline(0, color="k", lw=0.6)
+    for ax in (ax1, ax2):
+        ax.set_xlabel(AXIS.get(args.x, args.x))
+    ax1.legend(fontsize=6)
+    save(fig, args.output or "moduli.png")
+
+
+def plot_phases(args):
+    rows = [r for r in read_csv(args.inputs[0]) if number(r.get("N", 1)) > 0]
+    for r in rows:
+        mn = number(r["mason"])
+        r["inverse_mason"] = 0.0 if math.isinf(mn) else 1.0 / mn
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
+    draw_vs(ax1, rows, "inverse_mason", "psi_x_gamma_deg", args.group)
+    draw_vs(ax2, rows, "inverse_mason", "psi_sigma_x_deg", args.group)
+    ax1.set_ylabel(r"$\Psi^{x-\gamma}$ of P1 [deg] (> 0: chain leads)")
+    ax2.set_ylabel(r"$\Psi^{\sigma_{xy}-x}$ of P1 [deg]")
+    for ax in (ax1, ax2):
+        ax.set_xlabel(r"$Mn^{-1}$ [-] (0: no field)")
+        ax.axhline(0, color="k", lw=0.6)
+    ax1.legend(fontsize=6)
+    save(fig, args.output or "phases.png")
+
+
+def plot_forces(args):
+    path = args.inputs[0] if args.inputs else "verification/results/sph-vs-fe.csv"
+    rows = read_csv(path)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
+    series = {}
+    for r in rows:
+        if r.get("quick", "0") == "1" and args.full_only:
+            continue
+        key = (r["configuration"], r["chi"], r["quantity"])
+        series.setdefault(key, []).append((number(r["a_over_dp"]),
+                                           abs(number(r["relative_error"])),
+                                           number(r["wall_time_s"])))
+    for i, (key, pts) in enumerate(sorted(series.items())):
+        pts = sorted(set(pts))
+        lab = f"{key[0]}, chi = {key[1]}: {key[2]}"
+        style = ["o-", "s--", "^-."][i % 3]
+        ax1.loglog([p[0] for p in pts], [p[1] for p in pts], style, color=f"C{i % 10}",
+                   label=lab)
+        ax2.loglog([p[2] for p in pts], [p[1] for p in pts], style, color=f"C{i % 10}")
+    ax1.set_xlabel(r"resolution $a/d_p$ [-]")
+    ax2.set_xlabel("SPH magnetic solve wall time [s]")
+    for ax in (ax1, ax2):
+        ax.set_ylabel("|relative error| of the SPH force vs FE [-]")
+        ax.grid(alpha=0.3, which="both")
+    ax1.legend(fontsize=6)
+    save(fig, args.output or "sph-vs-fe.png")
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(
+        prog="magchain plot", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    parser.add_argument("kind", choices=["lissajous", "history", "chain", "modulus", "moduli",
+                                         "phases", "forces"])
+    parser.add_argument("inputs", nargs="*", help="run directories or a CSV table")
+    parser.add_argument("--output", "-o", help="PNG file to write (default KIND.png)")
+    parser.add_argument("--x", default="mason", help="x column for modulus/moduli")
+    parser.add_argument("--group", default="re_p", help="one curve per value of this column")
+    parser.add_argument("--length", type=float, default=0.01, help="channel length L [m]")
+    parser.add_argument("--height", type=float, default=0.025, help="channel height H [m]")
+    parser.add_argument("--radius", type=float, default=0.00125, help="cylinder radius a [m]")
+    parser.add_argument("--full-only", action="store_true", help="forces: skip quick rows")
+    args = parser.parse_args(argv)
+    if args.kind != "forces" and not args.inputs:
+        parser.error(f"{args.kind} needs at least one input")
+    if args.kind in ("modulus", "moduli", "phases"):
+        if not os.path.exists(args.inputs[0]):
+            sys.exit(f"magchain plot: error: {args.inputs[0]} does not exist")
+        header = read_csv(args.inputs[0])[:1]
+        for col in ([args.x] if args.kind != "phases" else []) + [args.group]:
+            if header and col not in header[0]:
+                sys.exit(f"magchain plot: error: {args.inputs[0]} has no column '{col}'")
+    {"lissajous": plot_lissajous, "history": plot_history, "chain": plot_chain,
+     "modulus": plot_modulus, "moduli": plot_moduli, "phases": plot_phases,
+     "forces": plot_forces}[args.kind](args)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

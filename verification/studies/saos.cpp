@@ -1,0 +1,461 @@
+// ./magchain verify saos [--quick]: the paper's SAOS study (section 4.2, Tables 2-3) on
+// cases/saos_chain9.prm, with the Newtonian limit (no cylinders) and the non-magnetic
+// suspension (H0 = 0, Mn = inf) as baselines. The cases run as `magchain sweep` children
+// (one process per case: the FE magnetics is not re-entrant), their summaries are
+// gathered into saos.csv, and the paper's qualitative findings are checked against them.
+#include "src/scene.h"
+#include "src/sweep.h"
+#include "verification/reference/newtonian_shear.h"
+#include "verification/results_table.h"
+#include "verification/study.h"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+namespace magchain::verification {
+namespace {
+
+namespace fs = std::filesystem;
+
+// H0 of Mn/omega = 0.0062 s at gamma0 = 0.4/pi (Mn = 0.039 at omega = 2 pi), paper Fig. 20.
+const char* field_0062 = "125319";
+
+struct SaosCase {
+  std::string id;                   // how the findings refer to it
+  std::string role;                 // newtonian | no field | field
+  std::vector<Assignment> settings; // on top of the base case and the study's fixed settings
+};
+
+std::vector<Assignment> suspension(const std::string& mason, const std::string& re_p) {
+  if (mason == "0.039") // via H0, so that it is also the omega = 2 pi point of Fig. 20
+    return {{"Magnetics/Mason number", "0"},
+            {"Magnetics/applied field", field_0062},
+            {"Fluid/particle Reynolds number", re_p}};
+  return {{"Magnetics/Mason number", mason}, {"Fluid/particle Reynolds number", re_p}};
+}
+
+std::vector<SaosCase> study_cases(bool quick) {
+  std::vector<SaosCase> cases;
+  auto newtonian = [&](const std::string& re_p) {
+    cases.push_back({"newtonian@" + re_p,
+                     "newtonian",
+                     {{"Particles/chain cylinders", "0"},
+                      {"Magnetics/Mason number", "inf"},
+                      {"Magnetics/solver", "none"},
+                      {"Fluid/particle Reynolds number", re_p}}});
+  };
+  auto add = [&](const std::string& mason, const std::string& re_p) {
+    cases.push_back(
+        {mason + "@" + re_p, mason == "inf" ? "no field" : "field", suspension(mason, re_p)});
+  };
+  auto blockage = [&](const std::string& n, const std::string& mason) {
+    auto settings = suspension(mason, "0.003125");
+    settings.insert(settings.begin(), {"Particles/chain cylinders", n});
+    cases.push_back({"N" + n + "/" + mason, mason == "inf" ? "no field" : "field", settings});
+  };
+  // Constant gamma0 = 0.4/pi and H0 (Mn/omega = 0.0062 s), fixed density 2500 kg/m^3.
+  auto frequency = [&](const std::string& omega, const std::string& gdot0) {
+    cases.push_back({"omega=" + omega,
+                     "field",
+                     {{"Magnetics/Mason number", "0"},
+                      {"Magnetics/applied field", field_0062},
+                      {"Fluid/particle Reynolds number", "0"},
+                      {"Fluid/density", "2500 kg/m^3"},
+                      {"Flow/angular frequency", omega},
+                      {"Flow/shear rate amplitude", gdot0}}});
+  };
+  if (quick) {
+    for (const char* re_p : {"0.003125", "0.0125"})
+      newtonian(re_p);
+    for (const char* mason : {"inf", "0.16", "0.039", "0.016"})
+      add(mason, "0.003125");
+    for (const char* mason : {"inf", "0.039", "0.016"})
+      add(mason, "0.0125");
+    blockage("5", "0.039");
+    frequency("pi", "0.4");
+    frequency("4 pi", "1.6");
+    return cases;
+  }
+  for (const char* re_p : {"0.00125", "0.003125", "0.00625", "0.0125"}) {
+    newtonian(re_p);
+    for (const char* mason : {"inf", "0.16", "0.08", "0.053", "0.039", "0.028", "0.016"})
+      add(mason, re_p);
+  }
+  for (const char* n : {"5", "7"})
+    for (const char* mason : {"inf", "0.16", "0.039", "0.016"})
+      blockage(n, mason);
+  frequency("pi/2", "0.2");
+  frequency("pi", "0.4");
+  frequency("4 pi", "1.6");
+  return cases;
+}
+
+struct Finding {
+  std::string finding, paper;
+  // Returns the magchain observation and whether it agrees; empty text = rows missing.
+  std::function<std::pair<std::string, bool>()> check;
+};
+
+int run_saos(const StudyOptions& options) {
+  const int a_over_dp = options.quick ? 4 : 6;
+  const int periods = options.quick ? 2 : 3;
+  const auto cases = study_cases(options.quick);
+
+  SweepSpec spec;
+  spec.source_file = "verify saos";
+  spec.base_case = "cases/saos_chain9.prm";
+  spec.output_directory = options.quick ? "output/verify-saos-quick" : "output/verify-saos";
+  spec.threads_per_case = 1;
+  spec.fixed = {{"SPH/particles per radius", std::to_string(a_over_dp)},
+                {"Time/periods", std::to_string(periods)},
+                {"Rheology/analysis periods", "1"}};
+  spec.labels = {
+      {"Particles/chain cylinders", "N"},         {"Magnetics/Mason number", "Mn"},
+      {"Magnetics/applied field", "H0"},          {"Magnetics/solver", "solver"},
+      {"Fluid/particle Reynolds number", "Re_p"}, {"Fluid/density", "rho"},
+      {"Flow/angular frequency", "omega"},        {"Flow/shear rate amplitude", "gdot0"}};
+  for (const auto& c : cases)
+    spec.explicit_cases.push_back(c.settings);
+  const auto sweep_cases = expand_sweep(spec);
+  // Always from scratch: the results must come from the code as it is now.
+  fs::remove_all(spec.output_directory);
+  SweepOptions sweep_options;
+  sweep_options.executable = MAGCHAIN_BINARY;
+  sweep_options.jobs = std::max(1u, std::thread::hardware_concurrency());
+  const int sweep_status = run_sweep(spec, sweep_options);
+
+  std::map<std::string, CaseSummary> by_id;
+  ResultsTable table("saos", {"case",
+                              "role",
+                              "N",
+                              "mason",
+                              "re_p",
+                              "omega",
+                              "gamma0",
+                              "G_abs_norm",
+                              "psi_deg",
+                              "G_storage",
+                              "eta_dynamic",
+                              "G_storage_norm",
+                              "eta_dynamic_norm",
+                              "G_loss",
+                              "third_ratio",
+                              "fifth_ratio",
+                              "psi_x_gamma_deg",
+                              "psi_sigma_x_deg",
+                              "P1_amplitude_over_a",
+                              "tilt_amplitude_deg",
+                              "stokes",
+                              "G_abs_norm_exact",
+                              "psi_exact_deg",
+                              "a_over_dp",
+                              "periods",
+                              "particles",
+                              "steps",
+                              "status",
+                              "wall_time_s",
+                              "quick"});
+  auto num = [](double v, int p = 4) {
+    if (std::isnan(v))
+      return std::string("-");
+    if (std::isinf(v))
+      return std::string(v > 0 ? "inf" : "-inf");
+    return ResultsTable::number(v, p);
+  };
+  double wall_total = 0;
+  std::map<std::string, double> wall_by_role;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const CaseSummary s = read_case_summary(spec, sweep_cases[k]);
+    by_id[cases[k].id] = s;
+    const auto& v = s.values;
+    std::string exact_g = "-", exact_psi = "-";
+    if (cases[k].role == "newtonian") {
+      const Scene scene = read_scene(spec.base_case, sweep_cases[k].overrides);
+      const reference::NewtonianOscillatoryShear exact(
+          scene.fluid.density, scene.fluid.viscosity, scene.domain.height,
+          scene.flow.wall_speed(scene.domain.height), scene.flow.angular_frequency);
+      exact_g = num(exact.modulus() / (scene.fluid.viscosity * scene.flow.angular_frequency));
+      exact_psi = num(exact.phase_angle() * 180 / M_PI);
+    }
+    const double wall = v.at("wall_time_s");
+    if (std::isfinite(wall)) {
+      wall_total += wall;
+      wall_by_role[cases[k].role] = std::max(wall_by_role[cases[k].role], wall);
+    }
+    table.add_row({cases[k].id,
+                   cases[k].role,
+                   num(v.at("N")),
+                   num(v.at("mason")),
+                   num(v.at("re_p")),
+                   num(v.at("omega")),
+                   num(v.at("gamma0")),
+                   num(v.at("G_abs_norm")),
+                   num(v.at("psi_deg")),
+                   num(v.at("G_storage")),
+                   num(v.at("eta_dynamic")),
+                   num(v.at("G_storage_norm")),
+                   num(v.at("eta_dynamic_norm")),
+                   num(v.at("G_loss")),
+                   num(v.at("third_ratio"), 2),
+                   num(v.at("fifth_ratio"), 2),
+                   num(v.at("psi_x_gamma_deg")),
+                   num(v.at("psi_sigma_x_deg")),
+                   num(v.at("P1_amplitude_over_a"), 3),
+                   num(v.at("tilt_amplitude_deg"), 3),
+                   num(v.at("stokes"), 3),
+                   exact_g,
+                   exact_psi,
+                   std::to_string(a_over_dp),
+                   std::to_string(periods),
+                   num(v.at("particles"), 6),
+                   num(v.at("steps"), 7),
+                   s.status,
+                   num(wall, 4),
+                   options.quick ? "1" : "0"});
+  }
+
+  // The paper's qualitative findings (values.md, Tables 2-3, Figs 10, 12, 14-15, 18, 20).
+  auto value = [&](const std::string& id, const std::string& column) {
+    const auto it = by_id.find(id);
+    if (it == by_id.end() || it->second.status != "completed")
+      return std::nan("");
+    return it->second.values.at(column);
+  };
+  auto g = [&](const std::string& id) { return value(id, "G_abs_norm"); };
+  auto psi = [&](const std::string& id) { return value(id, "psi_deg"); };
+  auto gp = [&](const std::string& id) { return value(id, "G_storage_norm"); };
+  auto etap = [&](const std::string& id) { return value(id, "eta_dynamic_norm"); };
+  auto tilt = [&](const std::string& id) { return value(id, "tilt_amplitude_deg"); };
+  auto f = [&](double x) { return num(x, 3); };
+  auto all_finite = [](std::initializer_list<double> xs) {
+    for (double x : xs)
+      if (!std::isfinite(x))
+        return false;
+    return true;
+  };
+  const std::string lo = "0.003125", hi = "0.0125";
+  std::vector<Finding> findings = {
+      {"no field (Mn = inf): Psi > 90 deg", "Psi > 90 deg at all Re_p shown (Fig. 10b)",
+       [&] {
+         const double a = psi("inf@" + lo), b = psi("inf@" + hi);
+         return std::make_pair("Psi = " + f(a) + " (Re_p " + lo + "), " + f(b) + " (Re_p " + hi +
+                                   ")",
+                               all_finite({a, b}) && a > 90 && b > 90);
+       }},
+      {"strong field, Re_p = 0.003125: 0 < Psi < 90 deg", "acute at Mn = 0.028 (Fig. 9b, 10b)",
+       [&] {
+         const double a = psi("0.016@" + lo), b = psi("0.039@" + lo);
+         return std::make_pair("Psi = " + f(a) + " (Mn 0.016), " + f(b) + " (Mn 0.039)",
+                               all_finite({a, b}) && a > 0 && a < 90 && b > 0 && b < 90);
+       }},
+      {"|G*| decreases with Mn (Re_p = 0.003125, Mn 0.016 -> 0.039 -> 0.16)",
+       "decreasing where Psi < 90 (Fig. 10a)",
+       [&] {
+         const double a = g("0.016@" + lo), b = g("0.039@" + lo), c = g("0.16@" + lo);
+         return std::make_pair("|G*|/(eta0 w) = " + f(a) + ", " + f(b) + ", " + f(c),
+                               all_finite({a, b, c}) && a > b && b > c);
+       }},
+      {"Psi turns obtuse near Mn = 0.04 at Re_p = 0.0125",
+       "Psi ~ 90 deg at Mn ~ 0.04 (0.08 at Re_p = 0.00625), Fig. 10b",
+       [&] {
+         const double a = psi("0.016@" + hi), b = psi("0.039@" + hi), c = psi("inf@" + hi);
+         return std::make_pair("Psi = " + f(a) + " (Mn 0.016), " + f(b) + " (0.039), " + f(c) +
+                                   " (inf)",
+                               all_finite({a, b, c}) && a < 90 && std::abs(b - 90) < 10 && c > 90);
+       }},
+      {"presence of particles (no field vs Newtonian, Re_p = 0.003125): |G*|, Psi, dissipation",
+       "|G*| up, Psi up, viscous dissipation up (Table 2)",
+       [&] {
+         const std::string n = "newtonian@" + lo, s = "inf@" + lo;
+         const double gl_n = value(n, "G_loss"), gl_s = value(s, "G_loss");
+         return std::make_pair("|G*| " + f(g(n)) + " -> " + f(g(s)) + ", Psi " + f(psi(n)) +
+                                   " -> " + f(psi(s)) + ", G'' " + f(gl_n) + " -> " + f(gl_s) +
+                                   " Pa",
+                               all_finite({g(n), g(s), psi(n), psi(s), gl_n, gl_s}) &&
+                                   g(s) > g(n) && psi(s) > psi(n) && gl_s > gl_n);
+       }},
+      {"increasing inertia, no field (Re_p 0.003125 -> 0.0125): |G*|, Psi, G'",
+       "|G*| up, Psi up, G' down (Table 2)",
+       [&] {
+         const std::string a = "inf@" + lo, b = "inf@" + hi;
+         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
+                                   " -> " + f(psi(b)) + ", G'/(eta0 w) " + f(gp(a)) + " -> " +
+                                   f(gp(b)),
+                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b)}) &&
+                                   g(b) > g(a) && psi(b) > psi(a) && gp(b) < gp(a));
+       }},
+      {"increasing inertia, strong field (Mn = 0.016, Re_p 0.003125 -> 0.0125): |G*|, Psi, G', "
+       "eta', tilt",
+       "|G*| down, Psi up, elasticity down, dissipation slightly down, tilting up (Table 3)",
+       [&] {
+         const std::string a = "0.016@" + lo, b = "0.016@" + hi;
+         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
+                                   " -> " + f(psi(b)) + ", G' " + f(gp(a)) + " -> " + f(gp(b)) +
+                                   ", eta'/eta0 " + f(etap(a)) + " -> " + f(etap(b)) + ", tilt " +
+                                   f(tilt(a)) + " -> " + f(tilt(b)) + " deg",
+                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), etap(a),
+                                           etap(b), tilt(a), tilt(b)}) &&
+                                   g(b) < g(a) && psi(b) > psi(a) && gp(b) < gp(a) &&
+                                   etap(b) <= etap(a) && tilt(b) > tilt(a));
+       }},
+      {"strengthening the field, strong field (Mn 0.039 -> 0.016, Re_p = 0.003125): |G*|, Psi, "
+       "G', eta', tilt",
+       "|G*| up, Psi down, elasticity up, dissipation up, tilting down (Table 3, Fig. 12)",
+       [&] {
+         const std::string a = "0.039@" + lo, b = "0.016@" + lo;
+         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
+                                   " -> " + f(psi(b)) + ", G' " + f(gp(a)) + " -> " + f(gp(b)) +
+                                   ", eta'/eta0 " + f(etap(a)) + " -> " + f(etap(b)) + ", tilt " +
+                                   f(tilt(a)) + " -> " + f(tilt(b)) + " deg",
+                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), etap(a),
+                                           etap(b), tilt(a), tilt(b)}) &&
+                                   g(b) > g(a) && psi(b) < psi(a) && gp(b) > gp(a) &&
+                                   etap(b) > etap(a) && tilt(b) < tilt(a));
+       }},
+      {"strengthening the field with inertia (Mn inf -> 0.039, Re_p = 0.0125): |G*|, Psi, G', "
+       "G'', tilt",
+       "|G*| down, Psi down, G' up, dissipation down, tilting down (Table 2)",
+       [&] {
+         const std::string a = "inf@" + hi, b = "0.039@" + hi;
+         const double la = value(a, "G_loss"), lb = value(b, "G_loss");
+         return std::make_pair(
+             "|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) + " -> " + f(psi(b)) +
+                 ", G' " + f(gp(a)) + " -> " + f(gp(b)) + ", G'' " + f(la) + " -> " + f(lb) +
+                 " Pa, tilt " + f(tilt(a)) + " -> " + f(tilt(b)) + " deg",
+             all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), la, lb, tilt(a), tilt(b)}) &&
+                 g(b) < g(a) && psi(b) < psi(a) && gp(b) > gp(a) && lb < la && tilt(b) < tilt(a));
+       }},
+      {"P1 deflection phase Psi^{x-gamma} (Re_p = 0.003125): no field vs Mn = 0.039",
+       "no field: small lag (< 0); Mn = 0.039: lead (> 0) (Figs 14, 15a)",
+       [&] {
+         const double a = value("inf@" + lo, "psi_x_gamma_deg"),
+                      b = value("0.039@" + lo, "psi_x_gamma_deg");
+         return std::make_pair("Psi^{x-gamma} = " + f(a) + " (inf), " + f(b) + " (0.039) deg",
+                               all_finite({a, b}) && a < 0 && a > -45 && b > 0);
+       }},
+      {"blockage N = 5 -> 9 (Mn = 0.039, Re_p = 0.003125): |G*|, Psi",
+       "stronger response (|G*| up), Psi down (Fig. 18)",
+       [&] {
+         const std::string a = "N5/0.039", b = "0.039@" + lo;
+         return std::make_pair(
+             "|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) + " -> " + f(psi(b)),
+             all_finite({g(a), g(b), psi(a), psi(b)}) && g(b) > g(a) && psi(b) < psi(a));
+       }},
+      {"frequency at constant gamma0 and H0 (Mn/w = 0.0062 s): w = pi -> 2 pi",
+       "|G*| up, Psi down, G' up, eta' down, tilting up for w <= 2 pi (Figs 20, 22, Table 3)",
+       [&] {
+         const std::string a = "omega=pi", b = "0.039@" + lo;
+         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
+                                   " -> " + f(psi(b)) + ", G' " + f(gp(a)) + " -> " + f(gp(b)) +
+                                   ", eta' " + f(etap(a)) + " -> " + f(etap(b)) + ", tilt " +
+                                   f(tilt(a)) + " -> " + f(tilt(b)),
+                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), etap(a),
+                                           etap(b), tilt(a), tilt(b)}) &&
+                                   g(b) > g(a) && psi(b) < psi(a) && gp(b) > gp(a) &&
+                                   etap(b) < etap(a) && tilt(b) > tilt(a));
+       }},
+      {"frequency above 2 pi (w = 2 pi -> 4 pi, same H0): |G*|, Psi",
+       "inertia: |G*| down, Psi up sharply (Fig. 20)",
+       [&] {
+         const std::string a = "0.039@" + lo, b = "omega=4 pi";
+         return std::make_pair(
+             "|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) + " -> " + f(psi(b)),
+             all_finite({g(a), g(b), psi(a), psi(b)}) && g(b) < g(a) && psi(b) > psi(a));
+       }},
+      {"viscous response dominates: 45 <= Psi <= 135 deg (all suspensions)",
+       "pi/4 <= Psi <= 3 pi/4 in all cases (Fig. 10b)",
+       [&] {
+         double lo_psi = 1e9, hi_psi = -1e9;
+         int n = 0;
+         for (const auto& c : cases)
+           if (c.role != "newtonian" && std::isfinite(psi(c.id))) {
+             lo_psi = std::min(lo_psi, psi(c.id));
+             hi_psi = std::max(hi_psi, psi(c.id));
+             ++n;
+           }
+         return std::make_pair(n == 0 ? std::string()
+                                      : "Psi in [" + f(lo_psi) + ", " + f(hi_psi) + "] deg",
+                               n > 0 && lo_psi >= 45 && hi_psi <= 135);
+       }},
+      {"linearity at gamma0 = 0.127: 3rd and 5th harmonics small",
+       "almost linear for gamma0 <= 0.13 (section 4.2)",
+       [&] {
+         double third = 0, fifth = 0;
+         int n = 0;
+         for (const auto& c : cases) {
+           const double t = value(c.id, "third_ratio"), v = value(c.id, "fifth_ratio");
+           if (std::isfinite(t) && std::abs(value(c.id, "gamma0") - 0.4 / M_PI) < 1e-3) {
+             third = std::max(third, t);
+             fifth = std::max(fifth, v);
+             ++n;
+           }
+         }
+         return std::make_pair(n == 0 ? std::string()
+                                      : "max |s3|/|s1| = " + f(third) +
+                                            ", max |s5|/|s1| = " + f(fifth),
+                               n > 0 && third < 0.05 && fifth < 0.05);
+       }},
+  };
+  std::ostringstream findings_md;
+  findings_md << "\n\n## Findings\n\n| finding | paper | magchain | agrees? |\n|---|---|---|---|\n";
+  int agreeing = 0, checked = 0;
+  for (const auto& finding : findings) {
+    const auto [observed, agrees] = finding.check();
+    const bool missing = observed.empty() || observed.find("nan") != std::string::npos ||
+                         observed.find(" - ") != std::string::npos;
+    findings_md << "| " << finding.finding << " | " << finding.paper << " | "
+                << (observed.empty() ? "(cases missing)" : observed) << " | "
+                << (missing  ? "not run"
+                    : agrees ? "yes"
+                             : "no")
+                << " |\n";
+    if (!missing) {
+      ++checked;
+      agreeing += agrees;
+    }
+  }
+  std::ostringstream notes;
+  notes << "Cases: cases/saos_chain9.prm (N = 9, chi = 0.1, L = 0.01 m, H = 0.025 m, a = 1.25 mm, "
+           "gamma0 = 0.4/pi, omega = 2 pi, FE magnetics re-solved after 0.01 a of motion, "
+           "contact range a/18.75) at a/dp = "
+        << a_over_dp << " (the paper: 18.75), " << periods
+        << " periods from the vertical chain in the linear shear profile, harmonic fit over the "
+           "last period. Rows: newtonian = no cylinders (the same fluid, exact Appendix A value "
+           "in G_abs_norm_exact); no field = H0 = 0 (mason = inf); N5/x = a chain of 5; omega=x = "
+           "constant gamma0 and H0 = "
+        << field_0062
+        << " A/m (Mn/omega = 0.0062 s) with rho = 2500 kg/m^3, so gdot0 = omega gamma0 and Re_p "
+           "grow with omega; its omega = 2 pi point is 0.039@0.003125. G_abs_norm = |G*|/(eta0 "
+           "w), G_storage_norm = G'/(eta0 w), eta_dynamic_norm = eta'/eta0. P1 = the bottom "
+           "cylinder; its deflection is taken along the affine direction (-x for a cylinder below "
+           "mid-height) so that a tracer is in phase with the strain: psi_x_gamma_deg > 0 = P1 "
+           "leads the strain, psi_sigma_x_deg = Psi - psi_x_gamma_deg; tilt_amplitude_deg = first "
+           "harmonic of the chain's tilt. stokes = rho w H^2 / |G*|. Each case runs as a "
+           "`magchain run` child process on one thread, two at a time; wall_time_s is per case ("
+        << num(wall_total, 4) << " s of case time in all, longest per role:";
+  for (const auto& [role, wall] : wall_by_role)
+    notes << " " << role << " " << num(wall, 4) << " s;";
+  notes << "). Findings agreeing: " << agreeing << " of " << checked << " checked."
+        << findings_md.str();
+  const std::string command =
+      std::string("./magchain verify saos") + (options.quick ? " --quick" : "");
+  table.write(options.results_directory, "SAOS of a magnetic chain (paper, section 4.2)", command,
+              notes.str());
+  std::cerr << "wrote " << options.results_directory << "/saos.{csv,md}: " << agreeing << " of "
+            << checked << " findings agree\n";
+  return sweep_status;
+}
+
+const StudyRegistration registration(
+    "saos",
+    "the paper's SAOS study (N = 9, chi = 0.1) with Newtonian and H0 = 0 baselines and its "
+    "qualitative findings",
+    run_saos);
+
+} // namespace
+} // namespace magchain::verification
