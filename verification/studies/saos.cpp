@@ -114,6 +114,10 @@ int run_saos(const StudyOptions& options) {
   spec.fixed = {{"SPH/particles per radius", std::to_string(a_over_dp)},
                 {"Time/periods", std::to_string(periods)},
                 {"Rheology/analysis periods", "1"}};
+  // The FE solve (0.37 s for the chain of 9) dominates at a/dp = 4 when re-solved every
+  // 0.01 a of motion (P1 travels about 4 a per period): --quick holds the forces for 0.05 a.
+  if (options.quick)
+    spec.fixed.push_back({"Magnetics/re-solve distance", "0.05"});
   spec.labels = {
       {"Particles/chain cylinders", "N"},         {"Magnetics/Mason number", "Mn"},
       {"Magnetics/applied field", "H0"},          {"Magnetics/solver", "solver"},
@@ -421,7 +425,9 @@ int run_saos(const StudyOptions& options) {
   }
   std::ostringstream notes;
   notes << "Cases: cases/saos_chain9.prm (N = 9, chi = 0.1, L = 0.01 m, H = 0.025 m, a = 1.25 mm, "
-           "gamma0 = 0.4/pi, omega = 2 pi, FE magnetics re-solved after 0.01 a of motion, "
+           "gamma0 = 0.4/pi, omega = 2 pi, FE magnetics re-solved after "
+        << (options.quick ? "0.05" : "0.01")
+        << " a of motion, "
            "contact range a/18.75) at a/dp = "
         << a_over_dp << " (the paper: 18.75), " << periods
         << " periods from the vertical chain in the linear shear profile, harmonic fit over the "
