@@ -22,13 +22,6 @@ namespace {
 
 const std::string cases_dir = std::string(MAGCHAIN_SOURCE_DIR) + "/cases";
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void write_file(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
   std::ofstream(path) << text;
@@ -154,8 +147,8 @@ TEST(Sweep, BadInputIsAOneLineErrorNamingTheStatementOrParameter) {
     EXPECT_NE(std::string(e.what()).find("Fluid/viscosty"), std::string::npos) << e.what();
   }
   const fs::path dir = fs::temp_directory_path() / "magchain_sweep_bad";
-  write_file(dir / "bad.sweep",
-             "base case = " + cases_dir + "/saos_chain9.prm\nvary Particles/susceptibility = 0.1, -1\n");
+  write_file(dir / "bad.sweep", "base case = " + cases_dir +
+                                    "/saos_chain9.prm\nvary Particles/susceptibility = 0.1, -1\n");
   const Outcome outcome = run("sweep " + (dir / "bad.sweep").string());
   EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
   EXPECT_NE(outcome.output.find("Particles/susceptibility"), std::string::npos) << outcome.output;
@@ -300,4 +293,49 @@ TEST(Sweep, TwoNewtonianCasesEndToEndMatchTheExactModulusAndAFailureIsReported) 
   EXPECT_NE(second.output.find("[2/3] Re-5: done already, skipped"), std::string::npos);
   EXPECT_EQ(fs::last_write_time(dir / "out" / "Re-0.5" / "summary.json"), stamp);
   EXPECT_EQ(read_csv(dir / "out" / "sweep.csv").size(), 3u);
+}
+
+TEST(Sweep, AKilledCaseIsResumedFromItsCheckpoint) {
+  // A case killed mid-run (checkpoints every 0.2 s of wall time) is continued with
+  // `run --resume` and ends at the case's end time, its stress.csv whole.
+  const fs::path dir = fs::temp_directory_path() / "magchain_sweep_resume";
+  fs::remove_all(dir);
+  write_file(dir / "resume.sweep",
+             "base case = " + cases_dir +
+                 "/newtonian_saos.prm\n"
+                 "output directory = " +
+                 (dir / "out").string() +
+                 "\n"
+                 "set SPH/particle spacing = 0.0025\nset Domain/length = 0.025\n"
+                 "set Time/periods = 1\nset Output/checkpoint interval = 0.2 s\n"
+                 "vary Fluid/Reynolds number = 0.005\nlabel Fluid/Reynolds number = Re\n");
+  const SweepSpec spec = read_sweep((dir / "resume.sweep").string());
+  const auto cases = expand_sweep(spec);
+  ASSERT_EQ(cases.size(), 1u);
+  // What the sweep would start, killed after 1.5 s (a full run takes several seconds).
+  write_file(fs::path(cases[0].directory) / "sweep-case.txt", case_record(spec, cases[0]));
+  std::string arguments = "run " + spec.base_case;
+  for (const auto& o : cases[0].overrides)
+    arguments += " --set \"" + o + "\"";
+  arguments += " --set SPH/threads=1 --output " + cases[0].directory;
+  const std::string killed =
+      "timeout -s KILL 1.5 " + std::string(MAGCHAIN_BINARY) + " " + arguments + " > /dev/null 2>&1";
+  ASSERT_NE(std::system(killed.c_str()), 0) << "the run finished before it was killed";
+  ASSERT_TRUE(fs::exists(fs::path(cases[0].directory) / "checkpoint.bin"));
+  ASSERT_FALSE(fs::exists(fs::path(cases[0].directory) / "summary.json"));
+  EXPECT_EQ(case_state(spec, cases[0]), CaseState::resumable);
+
+  const Outcome outcome = run("sweep " + (dir / "resume.sweep").string());
+  EXPECT_EQ(outcome.exit_code, 0) << outcome.output;
+  EXPECT_NE(outcome.output.find("[1/1] Re-0.005: resumed"), std::string::npos) << outcome.output;
+  const auto rows = read_csv(dir / "out" / "sweep.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].at("status"), "completed");
+  // Re = 0.005 is in the Stokes limit: |G*| = eta0 w within the resolution error.
+  EXPECT_NEAR(std::stod(rows[0].at("G_abs_norm")), 1.0, 0.02);
+  const auto stress = read_csv(fs::path(cases[0].directory) / "stress.csv");
+  ASSERT_FALSE(stress.empty());
+  EXPECT_NEAR(std::stod(stress.back().at("t")), 1.0, 0.01);
+  for (std::size_t k = 1; k < stress.size(); ++k)
+    ASSERT_GT(std::stod(stress[k].at("t")), std::stod(stress[k - 1].at("t"))) << "row " << k;
 }
