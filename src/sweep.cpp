@@ -13,11 +13,13 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -543,7 +545,8 @@ const std::vector<std::string>& summary_columns() {
                                                    "stokes",
                                                    "particles",
                                                    "steps",
-                                                   "wall_time_s"};
+                                                   "wall_time_s",
+                                                   "cpu_time_s"};
   return columns;
 }
 
@@ -597,6 +600,10 @@ CaseSummary read_case_summary(const SweepSpec& spec, const SweepCase& c) {
   v["particles"] = summary.number_at("particles");
   v["steps"] = summary.number_at("steps");
   v["wall_time_s"] = summary.number_at("wall_time_s");
+  // CPU time of the case's process(es), recorded by the sweep (wall time on a shared
+  // machine also counts the waiting).
+  const std::string cpu = read_text(c.directory + "/sweep-cpu.txt");
+  v["cpu_time_s"] = cpu.empty() ? nan_value : std::strtod(cpu.c_str(), nullptr);
   // P1 (the lowest cylinder) and the chain tilt over the analysis window.
   const Json* window = summary.find("analysis_window");
   if (scene.particles.count() > 0 && window && window->type == Json::Type::array &&
@@ -776,6 +783,7 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& options) {
 
   const auto environment = child_environment(spec.threads_per_case);
   std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
+  std::set<std::size_t> resumed;
   std::size_t next = 0;
   while (next < queue.size() || !running.empty()) {
     while (next < queue.size() && static_cast<int>(running.size()) < jobs) {
@@ -786,9 +794,11 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       std::vector<std::string> arguments = {"run"};
       if (state == CaseState::resumable) {
         arguments.insert(arguments.end(), {"--resume", c.directory});
+        resumed.insert(k);
       } else {
         fs::remove(c.directory + "/summary.json");
         fs::remove(c.directory + "/checkpoint.bin");
+        fs::remove(c.directory + "/sweep-cpu.txt");
         {
           std::ofstream record(c.directory + "/sweep-case.txt");
           record << case_record(spec, c);
@@ -813,13 +823,25 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& options) {
                 << " (log " << c.directory << "/log.txt)\n";
     }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    struct rusage usage {};
+    const pid_t pid = wait4(-1, &status, 0, &usage);
     if (pid < 0)
       break;
     const auto it = running.find(pid);
     if (it == running.end())
       continue;
     const std::size_t k = it->second.first;
+    {
+      // User + system CPU seconds, summed over a resumed case's runs.
+      const std::string cpu_path = cases[k].directory + "/sweep-cpu.txt";
+      double cpu = usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec +
+                   1e-6 * usage.ru_stime.tv_usec;
+      if (resumed.count(k)) {
+        const std::string before = read_text(cpu_path);
+        cpu += before.empty() ? 0.0 : std::strtod(before.c_str(), nullptr);
+      }
+      std::ofstream(cpu_path) << std::setprecision(6) << cpu << "\n";
+    }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
     running.erase(it);
@@ -828,7 +850,8 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     std::ostringstream line;
     line << std::setprecision(4);
     if (code == 0 && summary.status == "completed") {
-      line << tag(k) << ": completed in " << seconds << " s";
+      line << tag(k) << ": completed in " << seconds << " s (" << summary.values.at("cpu_time_s")
+           << " s CPU)";
       const double g = summary.values.at("G_abs_norm"), psi = summary.values.at("psi_deg");
       if (std::isfinite(g))
         line << ": |G*|/(eta0 w) = " << g << ", Psi = " << psi << " deg";

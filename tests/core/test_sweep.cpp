@@ -7,13 +7,16 @@
 
 #include <array>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace magchain;
@@ -296,7 +299,7 @@ TEST(Sweep, TwoNewtonianCasesEndToEndMatchTheExactModulusAndAFailureIsReported) 
 }
 
 TEST(Sweep, AKilledCaseIsResumedFromItsCheckpoint) {
-  // A case killed mid-run (checkpoints every 0.2 s of wall time) is continued with
+  // A case killed mid-run (checkpoints every 0.05 s of wall time) is continued with
   // `run --resume` and ends at the case's end time, its stress.csv whole.
   const fs::path dir = fs::temp_directory_path() / "magchain_sweep_resume";
   fs::remove_all(dir);
@@ -307,35 +310,51 @@ TEST(Sweep, AKilledCaseIsResumedFromItsCheckpoint) {
                  (dir / "out").string() +
                  "\n"
                  "set SPH/particle spacing = 0.0025\nset Domain/length = 0.025\n"
-                 "set Time/periods = 1\nset Output/checkpoint interval = 0.2 s\n"
-                 "vary Fluid/Reynolds number = 0.005\nlabel Fluid/Reynolds number = Re\n");
+                 "set Time/periods = 2\nset Output/checkpoint interval = 0.05 s\n"
+                 "vary Fluid/Reynolds number = 0.05\nlabel Fluid/Reynolds number = Re\n");
   const SweepSpec spec = read_sweep((dir / "resume.sweep").string());
   const auto cases = expand_sweep(spec);
   ASSERT_EQ(cases.size(), 1u);
-  // What the sweep would start, killed after 1.5 s (a full run takes several seconds).
+  // What the sweep would start, killed as soon as its first checkpoint is on disk.
   write_file(fs::path(cases[0].directory) / "sweep-case.txt", case_record(spec, cases[0]));
-  std::string arguments = "run " + spec.base_case;
+  std::vector<std::string> arguments = {MAGCHAIN_BINARY, "run", spec.base_case};
   for (const auto& o : cases[0].overrides)
-    arguments += " --set \"" + o + "\"";
-  arguments += " --set SPH/threads=1 --output " + cases[0].directory;
-  const std::string killed =
-      "timeout -s KILL 1.5 " + std::string(MAGCHAIN_BINARY) + " " + arguments + " > /dev/null 2>&1";
-  ASSERT_NE(std::system(killed.c_str()), 0) << "the run finished before it was killed";
-  ASSERT_TRUE(fs::exists(fs::path(cases[0].directory) / "checkpoint.bin"));
+    arguments.insert(arguments.end(), {"--set", o});
+  arguments.insert(arguments.end(), {"--set", "SPH/threads=1", "--output", cases[0].directory});
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (auto& a : arguments)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 2);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  const fs::path checkpoint = fs::path(cases[0].directory) / "checkpoint.bin";
+  for (int k = 0; k < 6000 && !fs::exists(checkpoint); ++k)
+    usleep(10000);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+  ASSERT_TRUE(fs::exists(checkpoint));
   ASSERT_FALSE(fs::exists(fs::path(cases[0].directory) / "summary.json"));
   EXPECT_EQ(case_state(spec, cases[0]), CaseState::resumable);
 
   const Outcome outcome = run("sweep " + (dir / "resume.sweep").string());
   EXPECT_EQ(outcome.exit_code, 0) << outcome.output;
-  EXPECT_NE(outcome.output.find("[1/1] Re-0.005: resumed"), std::string::npos) << outcome.output;
+  EXPECT_NE(outcome.output.find("[1/1] Re-0.05: resumed"), std::string::npos) << outcome.output;
   const auto rows = read_csv(dir / "out" / "sweep.csv");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].at("status"), "completed");
-  // Re = 0.005 is in the Stokes limit: |G*| = eta0 w within the resolution error.
+  // Re = 0.05 is close to the Stokes limit: |G*| = 1.00075 eta0 w (Appendix A).
   EXPECT_NEAR(std::stod(rows[0].at("G_abs_norm")), 1.0, 0.02);
   const auto stress = read_csv(fs::path(cases[0].directory) / "stress.csv");
   ASSERT_FALSE(stress.empty());
-  EXPECT_NEAR(std::stod(stress.back().at("t")), 1.0, 0.01);
+  EXPECT_NEAR(std::stod(stress.back().at("t")), 2.0, 0.01);
   for (std::size_t k = 1; k < stress.size(); ++k)
     ASSERT_GT(std::stod(stress[k].at("t")), std::stod(stress[k - 1].at("t"))) << "row " << k;
 }

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -95,6 +96,21 @@ std::vector<SaosCase> study_cases(bool quick) {
   return cases;
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Identity of the executable that runs the cases: its size and a hash of its bytes.
+std::string binary_stamp(const std::string& path) {
+  const std::string bytes = read_text(path);
+  std::ostringstream s;
+  s << path << " " << bytes.size() << " " << std::hash<std::string>{}(bytes) << "\n";
+  return s.str();
+}
+
 struct Finding {
   std::string finding, paper;
   // Returns the magchain observation and whether it agrees; empty text = rows missing.
@@ -126,8 +142,15 @@ int run_saos(const StudyOptions& options) {
   for (const auto& c : cases)
     spec.explicit_cases.push_back(c.settings);
   const auto sweep_cases = expand_sweep(spec);
-  // Always from scratch: the results must come from the code as it is now.
-  fs::remove_all(spec.output_directory);
+  // Cases finished by this very magchain binary are kept (the study resumes); a rebuilt
+  // binary starts from scratch, so that the results come from the code as it is now.
+  const std::string stamp_path = spec.output_directory + "/magchain-binary.txt";
+  const std::string stamp = binary_stamp(MAGCHAIN_BINARY);
+  if (read_text(stamp_path) != stamp) {
+    fs::remove_all(spec.output_directory);
+    fs::create_directories(spec.output_directory);
+    std::ofstream(stamp_path) << stamp;
+  }
   SweepOptions sweep_options;
   sweep_options.executable = MAGCHAIN_BINARY;
   sweep_options.jobs = std::max(1u, std::thread::hardware_concurrency());
@@ -171,8 +194,8 @@ int run_saos(const StudyOptions& options) {
       return std::string(v > 0 ? "inf" : "-inf");
     return ResultsTable::number(v, p);
   };
-  double wall_total = 0;
-  std::map<std::string, double> wall_by_role;
+  double wall_total = 0, cpu_total = 0;
+  std::map<std::string, double> cpu_by_role;
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const CaseSummary s = read_case_summary(spec, sweep_cases[k]);
     by_id[cases[k].id] = s;
@@ -186,10 +209,12 @@ int run_saos(const StudyOptions& options) {
       exact_g = num(exact.modulus() / (scene.fluid.viscosity * scene.flow.angular_frequency));
       exact_psi = num(exact.phase_angle() * 180 / M_PI);
     }
-    const double wall = v.at("wall_time_s");
-    if (std::isfinite(wall)) {
+    const double wall = v.at("wall_time_s"), cpu = v.at("cpu_time_s");
+    if (std::isfinite(wall))
       wall_total += wall;
-      wall_by_role[cases[k].role] = std::max(wall_by_role[cases[k].role], wall);
+    if (std::isfinite(cpu)) {
+      cpu_total += cpu;
+      cpu_by_role[cases[k].role] = std::max(cpu_by_role[cases[k].role], cpu);
     }
     table.add_row({cases[k].id,
                    cases[k].role,
@@ -220,6 +245,7 @@ int run_saos(const StudyOptions& options) {
                    num(v.at("steps"), 7),
                    s.status,
                    num(wall, 4),
+                   num(v.at("cpu_time_s"), 4),
                    options.quick ? "1" : "0"});
   }
 
@@ -442,10 +468,13 @@ int run_saos(const StudyOptions& options) {
            "mid-height) so that a tracer is in phase with the strain: psi_x_gamma_deg > 0 = P1 "
            "leads the strain, psi_sigma_x_deg = Psi - psi_x_gamma_deg; tilt_amplitude_deg = first "
            "harmonic of the chain's tilt. stokes = rho w H^2 / |G*|. Each case runs as a "
-           "`magchain run` child process on one thread, two at a time; wall_time_s is per case ("
-        << num(wall_total, 4) << " s of case time in all, longest per role:";
-  for (const auto& [role, wall] : wall_by_role)
-    notes << " " << role << " " << num(wall, 4) << " s;";
+           "`magchain run` child process on one thread, two at a time; wall_time_s is per case "
+           "(on a machine shared with other work it includes waiting for a core), cpu_time_s "
+           "the CPU time of its process ("
+        << num(wall_total, 4) << " s wall and " << num(cpu_total, 4)
+        << " s CPU in all; the most CPU per role:";
+  for (const auto& [role, cpu] : cpu_by_role)
+    notes << " " << role << " " << num(cpu, 4) << " s;";
   notes << "). Findings agreeing: " << agreeing << " of " << checked << " checked."
         << findings_md.str();
   const std::string command =
