@@ -115,18 +115,22 @@ def plot_history(args):
                     ["t", "strain", "sigma_bottom", "sigma_top"])
         sigma = 0.5 * (c["sigma_bottom"] + c["sigma_top"])
         gamma0 = s["dimensionless"]["gamma0"]
+        # Normalised by the largest value in the analysed period (the start-up transient
+        # may exceed it).
+        window = last_period(s, c["t"])
         ax.plot(c["t"], c["strain"] / gamma0, label=r"$\gamma/\gamma_0$")
-        ax.plot(c["t"], sigma / np.nanmax(np.abs(sigma)),
-                label=r"$\sigma_{xy}/\max|\sigma_{xy}|$")
+        ax.plot(c["t"], sigma / np.nanmax(np.abs(sigma[window])),
+                label=r"$\sigma_{xy}/\max|\sigma_{xy}|$ (analysed period)")
         chain_csv = os.path.join(run, "chain.csv")
         if os.path.exists(chain_csv):
             ch = columns(chain_csv, ["t", "P1_dx"])
             # P1 is the bottom cylinder: its affine displacement is -gamma (H/2 - y1).
             d = -ch["P1_dx"]
-            ax.plot(ch["t"], d / np.nanmax(np.abs(d)),
-                    label=r"$-\Delta x_{P1}/\max|\Delta x_{P1}|$")
+            ax.plot(ch["t"], d / np.nanmax(np.abs(d[last_period(s, ch["t"])])),
+                    label=r"$-\Delta x_{P1}/\max|\Delta x_{P1}|$ (P1 position)")
         ax.set_xlabel("time t [s]")
         ax.set_ylabel("normalised [-]")
+        ax.set_ylim(-1.5, 1.5)
         ax.set_title(label_of(run, s), fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
@@ -134,7 +138,7 @@ def plot_history(args):
 
 
 def plot_chain(args):
-    from matplotlib.patches import Circle
+    from matplotlib.patches import Ellipse
 
     fig, axes = plt.subplots(1, 2, figsize=(8, 6), sharey=True)
     half = 0.5 * args.length
@@ -159,9 +163,10 @@ def plot_chain(args):
                     continue
                 x = (number(r["x"]) % args.length - half) / half
                 y = number(r["y"]) / args.height
-                ax.add_patch(Circle((x, y), args.radius / half, color=str(1 - shade),
-                                    alpha=0.8, ec="k", lw=0.4,
-                                    label=label_of(run, s) if r["cylinder"] == "1" else None))
+                # x^ and y/H scale differently: a circle of radius a is an ellipse here.
+                ax.add_patch(Ellipse((x, y), 2 * args.radius / half, 2 * args.radius / args.height,
+                                     color=str(1 - shade), alpha=0.8, ec="k", lw=0.4,
+                                     label=label_of(run, s) if r["cylinder"] == "1" else None))
             ax.set_title(f"{title} (t = {t_near:.3f} s, gamma0 = {gamma0:.3g})")
     for ax in axes:
         ax.set_xlim(-1, 1)
