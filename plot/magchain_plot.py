@@ -7,7 +7,7 @@
         gamma/gamma0, sigma/max|sigma| and P1's deflection over time (Fig. 14)
   ./magchain plot chain RUN_DIR... [--output FILE.png] [--length L] [--height H] [--radius a]
         cylinder positions at gamma = 0 and gamma = gamma0 in the last period (Figs 16, 23)
-  ./magchain plot modulus SWEEP.csv [--x mason|omega|N] [--group re_p|N|H0] [--output FILE.png]
+  ./magchain plot modulus SWEEP.csv [--x mason|omega|N] [--group re_p|N|H0] [--where COL=VALUE]
         |G*|/(eta0 w) and Psi against x, one curve per group (Figs 10, 18, 20)
   ./magchain plot moduli SWEEP.csv [--x mason|omega] [--group re_p|H0] [--output FILE.png]
         G'/(eta0 w) and eta'/eta0 against x (Figs 12, 22)
@@ -220,8 +220,28 @@ AXIS = {"mason": "Mason number Mn [-]", "omega": r"angular frequency $\omega$ [r
         "N": "cylinders per chain N [-]", "re_p": r"particle Reynolds number $Re_p$ [-]"}
 
 
-def plot_modulus(args):
+def table_rows(args):
+    """Rows of the table, kept where every --where COLUMN=VALUE holds (numbers compared to
+    4 significant digits, 'inf' as infinity, otherwise as text). Rows without cylinders
+    (N = 0, the Newtonian baseline) are never dropped by a condition on N."""
     rows = read_csv(args.inputs[0])
+    for condition in args.where:
+        column, _, wanted = condition.partition("=")
+        if rows and column not in rows[0]:
+            sys.exit(f"magchain plot: error: --where: {args.inputs[0]} has no column '{column}'")
+
+        def keep(r, column=column, wanted=wanted):
+            a, b = number(r[column]), number(wanted)
+            if math.isnan(b):
+                return r[column] == wanted
+            return a == b or (math.isfinite(a) and abs(a - b) <= 5e-4 * max(abs(a), abs(b)))
+
+        rows = [r for r in rows if keep(r) or (column == "N" and number(r.get("N")) == 0)]
+    return rows
+
+
+def plot_modulus(args):
+    rows = table_rows(args)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
     draw_vs(ax1, rows, args.x, "G_abs_norm", args.group)
     draw_vs(ax2, rows, args.x, "psi_deg", args.group)
@@ -235,7 +255,7 @@ def plot_modulus(args):
 
 
 def plot_moduli(args):
-    rows = read_csv(args.inputs[0])
+    rows = table_rows(args)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
     draw_vs(ax1, rows, args.x, "G_storage_norm", args.group)
     draw_vs(ax2, rows, args.x, "eta_dynamic_norm", args.group)
@@ -249,7 +269,7 @@ def plot_moduli(args):
 
 
 def plot_phases(args):
-    rows = [r for r in read_csv(args.inputs[0]) if number(r.get("N", 1)) > 0]
+    rows = [r for r in table_rows(args) if number(r.get("N", 1)) > 0]
     for r in rows:
         mn = number(r["mason"])
         r["inverse_mason"] = 0.0 if math.isinf(mn) else 1.0 / mn
@@ -305,6 +325,8 @@ def main(argv):
     parser.add_argument("--length", type=float, default=0.01, help="channel length L [m]")
     parser.add_argument("--height", type=float, default=0.025, help="channel height H [m]")
     parser.add_argument("--radius", type=float, default=0.00125, help="cylinder radius a [m]")
+    parser.add_argument("--where", action="append", default=[], metavar="COLUMN=VALUE",
+                        help="modulus/moduli/phases: only rows with this value (repeatable)")
     parser.add_argument("--full-only", action="store_true", help="forces: skip quick rows")
     args = parser.parse_args(argv)
     if args.kind != "forces" and not args.inputs:

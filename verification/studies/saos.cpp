@@ -170,6 +170,7 @@ int run_saos(const StudyOptions& options) {
                               "eta_dynamic",
                               "G_storage_norm",
                               "eta_dynamic_norm",
+                              "G_abs",
                               "G_loss",
                               "third_ratio",
                               "fifth_ratio",
@@ -186,6 +187,7 @@ int run_saos(const StudyOptions& options) {
                               "steps",
                               "status",
                               "wall_time_s",
+                              "cpu_time_s",
                               "quick"});
   auto num = [](double v, int p = 4) {
     if (std::isnan(v))
@@ -229,6 +231,7 @@ int run_saos(const StudyOptions& options) {
                    num(v.at("eta_dynamic")),
                    num(v.at("G_storage_norm")),
                    num(v.at("eta_dynamic_norm")),
+                   num(v.at("G_abs")),
                    num(v.at("G_loss")),
                    num(v.at("third_ratio"), 2),
                    num(v.at("fifth_ratio"), 2),
@@ -258,9 +261,6 @@ int run_saos(const StudyOptions& options) {
   };
   auto g = [&](const std::string& id) { return value(id, "G_abs_norm"); };
   auto psi = [&](const std::string& id) { return value(id, "psi_deg"); };
-  auto gp = [&](const std::string& id) { return value(id, "G_storage_norm"); };
-  auto etap = [&](const std::string& id) { return value(id, "eta_dynamic_norm"); };
-  auto tilt = [&](const std::string& id) { return value(id, "tilt_amplitude_deg"); };
   auto f = [&](double x) { return num(x, 3); };
   auto all_finite = [](std::initializer_list<double> xs) {
     for (double x : xs)
@@ -269,133 +269,158 @@ int run_saos(const StudyOptions& options) {
     return true;
   };
   const std::string lo = "0.003125", hi = "0.0125";
-  std::vector<Finding> findings = {
+  // One row per arrow of the paper's Tables 2 and 3 (and Fig. 18): the change of one
+  // quantity from case `from` to case `to`; +1 up, -1 down.
+  struct Arrow {
+    std::string source, change, from, to;
+    std::vector<std::pair<std::string, int>> quantities; // column, expected direction
+  };
+  const std::string n9 = "0.039@" + lo;
+  const std::vector<Arrow> arrows = {
+      {"Table 2",
+       "presence of particles (Newtonian fluid -> no-field suspension)",
+       "newtonian@" + lo,
+       "inf@" + lo,
+       {{"G_abs_norm", +1}, {"psi_deg", +1}, {"G_storage_norm", -1}, {"eta_dynamic_norm", +1}}},
+      {"Table 2",
+       "increasing inertia, no field",
+       "inf@" + lo,
+       "inf@" + hi,
+       {{"G_abs_norm", +1},
+        {"psi_deg", +1},
+        {"G_storage_norm", -1},
+        {"eta_dynamic_norm", +1},
+        {"tilt_amplitude_deg", -1}}},
+      {"Table 2",
+       "strengthening the field with inertia (Mn = inf -> 0.039)",
+       "inf@" + hi,
+       "0.039@" + hi,
+       {{"G_abs_norm", -1},
+        {"psi_deg", -1},
+        {"G_storage_norm", +1},
+        {"eta_dynamic_norm", -1},
+        {"tilt_amplitude_deg", -1}}},
+      {"Table 2, Figs 20, 22",
+       "increasing frequency above 2 pi (constant gamma0 and H0)",
+       n9,
+       "omega=4 pi",
+       {{"G_abs", -1},
+        {"psi_deg", +1},
+        {"G_storage", -1},
+        {"eta_dynamic", -1},
+        {"tilt_amplitude_deg", +1}}},
+      {"Table 3",
+       "increasing inertia, strong field (Mn = 0.016)",
+       "0.016@" + lo,
+       "0.016@" + hi,
+       {{"G_abs_norm", -1},
+        {"psi_deg", +1},
+        {"G_storage_norm", -1},
+        {"eta_dynamic_norm", -1},
+        {"tilt_amplitude_deg", +1}}},
+      {"Table 3, Fig. 12",
+       "strengthening a strong field (Mn = 0.039 -> 0.016)",
+       n9,
+       "0.016@" + lo,
+       {{"G_abs_norm", +1},
+        {"psi_deg", -1},
+        {"G_storage_norm", +1},
+        {"eta_dynamic_norm", +1},
+        {"tilt_amplitude_deg", -1}}},
+      {"Table 3, Figs 20, 22",
+       "increasing frequency up to 2 pi (constant gamma0 and H0)",
+       "omega=pi",
+       n9,
+       {{"G_abs", +1},
+        {"psi_deg", -1},
+        {"G_storage", +1},
+        {"eta_dynamic", -1},
+        {"tilt_amplitude_deg", +1}}},
+      {"Fig. 18",
+       "blockage N = 5 -> 9 (Mn = 0.039)",
+       "N5/0.039",
+       n9,
+       {{"G_abs_norm", +1}, {"psi_deg", -1}}},
+  };
+  const std::map<std::string, std::string> quantity_name = {
+      {"G_abs_norm", "|G*|/(eta0 w)"},
+      {"psi_deg", "Psi [deg]"},
+      {"G_storage_norm", "G'/(eta0 w) (elasticity)"},
+      {"eta_dynamic_norm", "eta'/eta0 (viscous dissipation)"},
+      {"tilt_amplitude_deg", "chain tilt amplitude [deg]"},
+      // Across frequencies the moduli themselves (Figs 20, 22 plot |G*|, G', eta'), not
+      // their ratios to eta0 w.
+      {"G_abs", "|G*| [Pa]"},
+      {"G_storage", "G' [Pa] (elasticity)"},
+      {"eta_dynamic", "eta' [Pa s] (viscous dissipation)"}};
+  std::vector<Finding> findings;
+  for (const auto& arrow : arrows)
+    for (const auto& [column, direction] : arrow.quantities) {
+      const std::string from = arrow.from, to = arrow.to, col = column;
+      const int expected = direction;
+      findings.push_back(
+          {arrow.source + ": " + arrow.change + " (" + from + " -> " + to +
+               "): " + quantity_name.at(column),
+           expected > 0 ? "up" : "down", [&value, &f, &all_finite, from, to, col, expected] {
+             const double a = value(from, col), b = value(to, col);
+             if (!all_finite({a, b}))
+               return std::make_pair(std::string(), false);
+             return std::make_pair(f(a) + " -> " + f(b) + " (" + (b > a ? "up" : "down") + ")",
+                                   (b - a) * expected > 0);
+           }});
+    }
+  const std::vector<Finding> observations = {
       {"no field (Mn = inf): Psi > 90 deg", "Psi > 90 deg at all Re_p shown (Fig. 10b)",
        [&] {
          const double a = psi("inf@" + lo), b = psi("inf@" + hi);
-         return std::make_pair("Psi = " + f(a) + " (Re_p " + lo + "), " + f(b) + " (Re_p " + hi +
-                                   ")",
+         return std::make_pair(all_finite({a, b}) ? "Psi = " + f(a) + " (Re_p " + lo + "), " +
+                                                        f(b) + " (Re_p " + hi + ")"
+                                                  : std::string(),
                                all_finite({a, b}) && a > 90 && b > 90);
        }},
-      {"strong field, Re_p = 0.003125: 0 < Psi < 90 deg", "acute at Mn = 0.028 (Fig. 9b, 10b)",
+      {"strong field, Re_p = 0.003125: 0 < Psi < 90 deg", "acute at Mn = 0.028 (Figs 9b, 10b)",
        [&] {
-         const double a = psi("0.016@" + lo), b = psi("0.039@" + lo);
-         return std::make_pair("Psi = " + f(a) + " (Mn 0.016), " + f(b) + " (Mn 0.039)",
-                               all_finite({a, b}) && a > 0 && a < 90 && b > 0 && b < 90);
+         const double a = psi("0.016@" + lo), b = psi(n9);
+         return std::make_pair(all_finite({a, b})
+                                   ? "Psi = " + f(a) + " (Mn 0.016), " + f(b) + " (Mn 0.039)"
+                                   : std::string(),
+                               a > 0 && a < 90 && b > 0 && b < 90);
        }},
       {"|G*| decreases with Mn (Re_p = 0.003125, Mn 0.016 -> 0.039 -> 0.16)",
-       "decreasing where Psi < 90 (Fig. 10a)",
+       "decreasing where Psi < 90 deg (Fig. 10a)",
        [&] {
-         const double a = g("0.016@" + lo), b = g("0.039@" + lo), c = g("0.16@" + lo);
-         return std::make_pair("|G*|/(eta0 w) = " + f(a) + ", " + f(b) + ", " + f(c),
-                               all_finite({a, b, c}) && a > b && b > c);
+         const double a = g("0.016@" + lo), b = g(n9), c = g("0.16@" + lo);
+         return std::make_pair(all_finite({a, b, c})
+                                   ? "|G*|/(eta0 w) = " + f(a) + ", " + f(b) + ", " + f(c)
+                                   : std::string(),
+                               a > b && b > c);
+       }},
+      {"Psi against Mn at Re_p = 0.003125 (Mn 0.016, 0.039, 0.16): a minimum near Mn = 0.04",
+       "Psi falls with Mn below Mn ~ 0.04 and rises above (Fig. 10b; conclusions)",
+       [&] {
+         const double a = psi("0.016@" + lo), b = psi(n9), c = psi("0.16@" + lo);
+         return std::make_pair(all_finite({a, b, c})
+                                   ? "Psi = " + f(a) + ", " + f(b) + ", " + f(c) + " deg"
+                                   : std::string(),
+                               a > b && c > b);
        }},
       {"Psi turns obtuse near Mn = 0.04 at Re_p = 0.0125",
        "Psi ~ 90 deg at Mn ~ 0.04 (0.08 at Re_p = 0.00625), Fig. 10b",
        [&] {
          const double a = psi("0.016@" + hi), b = psi("0.039@" + hi), c = psi("inf@" + hi);
-         return std::make_pair("Psi = " + f(a) + " (Mn 0.016), " + f(b) + " (0.039), " + f(c) +
-                                   " (inf)",
-                               all_finite({a, b, c}) && a < 90 && std::abs(b - 90) < 10 && c > 90);
-       }},
-      {"presence of particles (no field vs Newtonian, Re_p = 0.003125): |G*|, Psi, dissipation",
-       "|G*| up, Psi up, viscous dissipation up (Table 2)",
-       [&] {
-         const std::string n = "newtonian@" + lo, s = "inf@" + lo;
-         const double gl_n = value(n, "G_loss"), gl_s = value(s, "G_loss");
-         return std::make_pair("|G*| " + f(g(n)) + " -> " + f(g(s)) + ", Psi " + f(psi(n)) +
-                                   " -> " + f(psi(s)) + ", G'' " + f(gl_n) + " -> " + f(gl_s) +
-                                   " Pa",
-                               all_finite({g(n), g(s), psi(n), psi(s), gl_n, gl_s}) &&
-                                   g(s) > g(n) && psi(s) > psi(n) && gl_s > gl_n);
-       }},
-      {"increasing inertia, no field (Re_p 0.003125 -> 0.0125): |G*|, Psi, G'",
-       "|G*| up, Psi up, G' down (Table 2)",
-       [&] {
-         const std::string a = "inf@" + lo, b = "inf@" + hi;
-         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
-                                   " -> " + f(psi(b)) + ", G'/(eta0 w) " + f(gp(a)) + " -> " +
-                                   f(gp(b)),
-                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b)}) &&
-                                   g(b) > g(a) && psi(b) > psi(a) && gp(b) < gp(a));
-       }},
-      {"increasing inertia, strong field (Mn = 0.016, Re_p 0.003125 -> 0.0125): |G*|, Psi, G', "
-       "eta', tilt",
-       "|G*| down, Psi up, elasticity down, dissipation slightly down, tilting up (Table 3)",
-       [&] {
-         const std::string a = "0.016@" + lo, b = "0.016@" + hi;
-         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
-                                   " -> " + f(psi(b)) + ", G' " + f(gp(a)) + " -> " + f(gp(b)) +
-                                   ", eta'/eta0 " + f(etap(a)) + " -> " + f(etap(b)) + ", tilt " +
-                                   f(tilt(a)) + " -> " + f(tilt(b)) + " deg",
-                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), etap(a),
-                                           etap(b), tilt(a), tilt(b)}) &&
-                                   g(b) < g(a) && psi(b) > psi(a) && gp(b) < gp(a) &&
-                                   etap(b) <= etap(a) && tilt(b) > tilt(a));
-       }},
-      {"strengthening the field, strong field (Mn 0.039 -> 0.016, Re_p = 0.003125): |G*|, Psi, "
-       "G', eta', tilt",
-       "|G*| up, Psi down, elasticity up, dissipation up, tilting down (Table 3, Fig. 12)",
-       [&] {
-         const std::string a = "0.039@" + lo, b = "0.016@" + lo;
-         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
-                                   " -> " + f(psi(b)) + ", G' " + f(gp(a)) + " -> " + f(gp(b)) +
-                                   ", eta'/eta0 " + f(etap(a)) + " -> " + f(etap(b)) + ", tilt " +
-                                   f(tilt(a)) + " -> " + f(tilt(b)) + " deg",
-                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), etap(a),
-                                           etap(b), tilt(a), tilt(b)}) &&
-                                   g(b) > g(a) && psi(b) < psi(a) && gp(b) > gp(a) &&
-                                   etap(b) > etap(a) && tilt(b) < tilt(a));
-       }},
-      {"strengthening the field with inertia (Mn inf -> 0.039, Re_p = 0.0125): |G*|, Psi, G', "
-       "G'', tilt",
-       "|G*| down, Psi down, G' up, dissipation down, tilting down (Table 2)",
-       [&] {
-         const std::string a = "inf@" + hi, b = "0.039@" + hi;
-         const double la = value(a, "G_loss"), lb = value(b, "G_loss");
-         return std::make_pair(
-             "|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) + " -> " + f(psi(b)) +
-                 ", G' " + f(gp(a)) + " -> " + f(gp(b)) + ", G'' " + f(la) + " -> " + f(lb) +
-                 " Pa, tilt " + f(tilt(a)) + " -> " + f(tilt(b)) + " deg",
-             all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), la, lb, tilt(a), tilt(b)}) &&
-                 g(b) < g(a) && psi(b) < psi(a) && gp(b) > gp(a) && lb < la && tilt(b) < tilt(a));
+         return std::make_pair(all_finite({a, b, c}) ? "Psi = " + f(a) + " (Mn 0.016), " + f(b) +
+                                                           " (0.039), " + f(c) + " (inf)"
+                                                     : std::string(),
+                               a < 90 && std::abs(b - 90) < 10 && c > 90);
        }},
       {"P1 deflection phase Psi^{x-gamma} (Re_p = 0.003125): no field vs Mn = 0.039",
        "no field: small lag (< 0); Mn = 0.039: lead (> 0) (Figs 14, 15a)",
        [&] {
-         const double a = value("inf@" + lo, "psi_x_gamma_deg"),
-                      b = value("0.039@" + lo, "psi_x_gamma_deg");
-         return std::make_pair("Psi^{x-gamma} = " + f(a) + " (inf), " + f(b) + " (0.039) deg",
-                               all_finite({a, b}) && a < 0 && a > -45 && b > 0);
-       }},
-      {"blockage N = 5 -> 9 (Mn = 0.039, Re_p = 0.003125): |G*|, Psi",
-       "stronger response (|G*| up), Psi down (Fig. 18)",
-       [&] {
-         const std::string a = "N5/0.039", b = "0.039@" + lo;
-         return std::make_pair(
-             "|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) + " -> " + f(psi(b)),
-             all_finite({g(a), g(b), psi(a), psi(b)}) && g(b) > g(a) && psi(b) < psi(a));
-       }},
-      {"frequency at constant gamma0 and H0 (Mn/w = 0.0062 s): w = pi -> 2 pi",
-       "|G*| up, Psi down, G' up, eta' down, tilting up for w <= 2 pi (Figs 20, 22, Table 3)",
-       [&] {
-         const std::string a = "omega=pi", b = "0.039@" + lo;
-         return std::make_pair("|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) +
-                                   " -> " + f(psi(b)) + ", G' " + f(gp(a)) + " -> " + f(gp(b)) +
-                                   ", eta' " + f(etap(a)) + " -> " + f(etap(b)) + ", tilt " +
-                                   f(tilt(a)) + " -> " + f(tilt(b)),
-                               all_finite({g(a), g(b), psi(a), psi(b), gp(a), gp(b), etap(a),
-                                           etap(b), tilt(a), tilt(b)}) &&
-                                   g(b) > g(a) && psi(b) < psi(a) && gp(b) > gp(a) &&
-                                   etap(b) < etap(a) && tilt(b) > tilt(a));
-       }},
-      {"frequency above 2 pi (w = 2 pi -> 4 pi, same H0): |G*|, Psi",
-       "inertia: |G*| down, Psi up sharply (Fig. 20)",
-       [&] {
-         const std::string a = "0.039@" + lo, b = "omega=4 pi";
-         return std::make_pair(
-             "|G*| " + f(g(a)) + " -> " + f(g(b)) + ", Psi " + f(psi(a)) + " -> " + f(psi(b)),
-             all_finite({g(a), g(b), psi(a), psi(b)}) && g(b) < g(a) && psi(b) > psi(a));
+         const double a = value("inf@" + lo, "psi_x_gamma_deg"), b = value(n9, "psi_x_gamma_deg");
+         return std::make_pair(all_finite({a, b})
+                                   ? "Psi^{x-gamma} = " + f(a) + " (inf), " + f(b) + " (0.039) deg"
+                                   : std::string(),
+                               a < 0 && a > -45 && b > 0);
        }},
       {"viscous response dominates: 45 <= Psi <= 135 deg (all suspensions)",
        "pi/4 <= Psi <= 3 pi/4 in all cases (Fig. 10b)",
@@ -412,7 +437,7 @@ int run_saos(const StudyOptions& options) {
                                       : "Psi in [" + f(lo_psi) + ", " + f(hi_psi) + "] deg",
                                n > 0 && lo_psi >= 45 && hi_psi <= 135);
        }},
-      {"linearity at gamma0 = 0.127: 3rd and 5th harmonics small",
+      {"linearity at gamma0 = 0.127: 3rd and 5th harmonics small (< 5 % of the first)",
        "almost linear for gamma0 <= 0.13 (section 4.2)",
        [&] {
          double third = 0, fifth = 0;
@@ -431,13 +456,13 @@ int run_saos(const StudyOptions& options) {
                                n > 0 && third < 0.05 && fifth < 0.05);
        }},
   };
+  findings.insert(findings.begin(), observations.begin(), observations.end());
   std::ostringstream findings_md;
   findings_md << "\n\n## Findings\n\n| finding | paper | magchain | agrees? |\n|---|---|---|---|\n";
   int agreeing = 0, checked = 0;
   for (const auto& finding : findings) {
     const auto [observed, agrees] = finding.check();
-    const bool missing = observed.empty() || observed.find("nan") != std::string::npos ||
-                         observed.find(" - ") != std::string::npos;
+    const bool missing = observed.empty();
     findings_md << "| " << finding.finding << " | " << finding.paper << " | "
                 << (observed.empty() ? "(cases missing)" : observed) << " | "
                 << (missing  ? "not run"
