@@ -636,7 +636,8 @@ CaseSummary read_case_summary(const SweepSpec& spec, const SweepCase& c) {
   return out;
 }
 
-int gather_sweep(const SweepSpec& spec, const std::vector<SweepCase>& cases) {
+int gather_sweep(const SweepSpec& spec, const std::vector<SweepCase>& cases,
+                 const std::set<std::string>& running) {
   std::vector<std::string> parameter_columns;
   for (const auto& c : cases)
     for (const auto& a : c.parameters) {
@@ -654,7 +655,9 @@ int gather_sweep(const SweepSpec& spec, const std::vector<SweepCase>& cases) {
   csv << ",directory\n";
   int completed = 0;
   for (const auto& c : cases) {
-    const CaseSummary summary = read_case_summary(spec, c);
+    CaseSummary summary = read_case_summary(spec, c);
+    if (running.count(c.name) && summary.status == "failed")
+      summary.status = "running";
     completed += summary.status == "completed";
     csv << csv_field(c.name) << "," << summary.status;
     for (const auto& p : parameter_columns) {
@@ -861,7 +864,10 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& options) {
            << " s: " << last_line(cases[k].directory + "/log.txt");
     }
     std::cerr << line.str() << "\n";
-    gather_sweep(spec, cases); // keep the table current
+    std::set<std::string> still_running;
+    for (const auto& entry : running)
+      still_running.insert(cases[entry.second.first].name);
+    gather_sweep(spec, cases, still_running); // keep the table current
   }
   const int completed = gather_sweep(spec, cases);
   std::cerr << "wrote " << spec.output_directory << "/sweep.csv (" << completed << " of "

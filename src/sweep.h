@@ -18,6 +18,7 @@
 #include "input_error.h"
 
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -95,8 +96,10 @@ deflection_phases(const std::vector<double>& t_stress, const std::vector<double>
                   const std::vector<double>& deflection, double omega, double t0, double t1);
 
 /// Writes OUTPUT/sweep.csv (one row per case: case, status, parameter columns, results)
-/// atomically; returns the number of completed cases.
-int gather_sweep(const SweepSpec& spec, const std::vector<SweepCase>& cases);
+/// atomically; returns the number of completed cases. Cases named in `running` that have
+/// no summary yet are listed as running (not failed).
+int gather_sweep(const SweepSpec& spec, const std::vector<SweepCase>& cases,
+                 const std::set<std::string>& running = {});
 
 struct SweepOptions {
   int jobs = 0;             // concurrent cases; 0 = cores / threads per case
