@@ -145,13 +145,15 @@ ForceIntegrals maxwell_stress_forces(const dealii::Mapping<2>& mapping,
         cutoff.value(i, x, grad_g);
         if (grad_g.norm_square() == 0)
           continue;
-        // T(H) - T(H0): see the header
+        // force: the quadratic part T(h), h = H - H0; torque: T(H) - T(H0) (see the header)
+        const Tensor<1, 2> disturbance = H[q] - applied_field;
+        const Tensor<1, 2> f = -stress_times(disturbance, grad_g, mu0) * fe_values.JxW(q);
         const Tensor<1, 2> t =
             -(stress_times(H[q], grad_g, mu0) - stress_times(applied_field, grad_g, mu0)) *
             fe_values.JxW(q);
         const Tensor<1, 2> r = cutoff.offset(i, x);
-        result.volume[i].force_x += t[0];
-        result.volume[i].force_y += t[1];
+        result.volume[i].force_x += f[0];
+        result.volume[i].force_y += f[1];
         result.volume[i].torque_z += r[0] * t[1] - r[1] * t[0];
       }
     }

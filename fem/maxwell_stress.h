@@ -11,6 +11,21 @@
 // subtraction changes nothing exactly, but it removes the quadrature error of that term,
 // which is of order mu0 H0^2 a whatever chi is; the force it would spoil is of order
 // chi^2 mu0 H0^2 a at small chi.
+// The volume FORCE keeps only the part quadratic in the disturbance h = H - H0,
+//   F_i = -int_fluid T(h) grad g_i dx,  T(h) = mu0 (h (x) h - |h|^2/2 I),
+// because the linear part T(H) - T(H0) - T(h) = mu0 (H0 (x) h + h (x) H0 - (H0 . h) I)
+// exerts no force exactly: its component k is -int [H0_k h . grad g_i + H0_j (d_k phi'
+// d_j g_i - d_j phi' d_k g_i)] dx, phi' = phi - H0 . x. The first term is H0_k times the
+// flux oint_{dC_i} h . n ds (div h = 0 in the fluid, g_i = 0 on the other boundaries),
+// which vanishes because B . n is continuous and the cylinder holds no source; the
+// second is a Jacobian d(phi', g_i)/d(x_k, x_j), whose integral reduces to oint phi'
+// dg_i/ds ds = 0 (g_i is constant along every boundary of its support). The linear part
+// is of order chi mu0 H0^2 a and its discretisation error of order chi times the FE
+// error, against a force of order chi^2: keeping it made the relative force error grow
+// like 1/chi at small chi (verify fem-forces, chi = 0.1). The torque keeps T(H) - T(H0):
+// a uniform field does turn an induced dipole (m x H0, of order chi^2), which the
+// quadratic part balances; the exact torque on an isotropic circle is zero and the
+// computed one measures the error.
 #pragma once
 
 #include "fem/magnetostatics.h"

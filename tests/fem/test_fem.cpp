@@ -83,6 +83,24 @@ TEST(FETwoCylinders, NewtonThirdLawAndReferenceForce) {
   EXPECT_LT(r.force_difference, 1e-2); // surface formula agrees to its (lower) accuracy
 }
 
+// Weak susceptibility, chi = 0.1: the force (order chi^2) is twenty times smaller than the
+// part of the Maxwell stress linear in the disturbance (order chi), which exerts no force
+// exactly. The volume force integrates only the quadratic part, so its relative error is
+// that of chi = 10: measured 6.8e-6 along H0 and 1.5e-5 across at the default mesh
+// (integrating T(H) - T(H0) gave 3.8e-4 and 2.9e-4; verify fem-forces).
+TEST(FETwoCylinders, WeakSusceptibilityForceAsAccurateAsStrong) {
+  const double D = 2 + 1 / 18.75, chi = 0.1;
+  for (const bool along_field : {true, false}) {
+    const double dx = along_field ? 0 : D / 2, dy = along_field ? D / 2 : 0;
+    const ProblemDescription p = free_space({{{-dx, -dy}}, {{dx, dy}}}, chi);
+    const MagnetostaticResult r = solve_magnetostatics(p, coarse());
+    const auto ref = reference::free_space_loads({{-dx, -dy, chi}, {dx, dy, chi}}, a, 1.0, mu0);
+    const double magnitude = std::hypot(ref[1].force_x, ref[1].force_y);
+    EXPECT_NEAR(r.loads[1].force_x, ref[1].force_x, 5e-5 * magnitude) << along_field;
+    EXPECT_NEAR(r.loads[1].force_y, ref[1].force_y, 5e-5 * magnitude) << along_field;
+  }
+}
+
 // Mirror x -> -x of an oblique pair: Fx changes sign, Fy does not (the two meshes are not
 // mirror images: equal to the discretisation error of the coarse mesh, measured ~7e-4).
 TEST(FETwoCylinders, MirrorSymmetry) {
