@@ -75,9 +75,18 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   fluid.speed_of_sound = flow.speed_of_sound;
   fluid.background_pressure = scene.sph.background_pressure * scene.fluid.density *
                               flow.speed_of_sound * flow.speed_of_sound;
+  // Transport pressure p_t = factor x rho c_flow^2, c_flow the speed of sound of the flow
+  // alone (Morris' conditions without the cylinders' magnetic loads). Those loads raise c
+  // (Mn = 0.016: 1.31 m/s against 0.40 from the flow) but not the flow's deformation,
+  // which is what disorders the particles; and with dt set by the viscous limit the
+  // shift dv~ = dt/2 b grows like p_t, so p_t = rho c^2 would shift the particles ten
+  // times harder at Mn = 0.016 than at Mn = 0.16 for the same flow. Measured on Table 1,
+  // a/dp = 6, Mn = 0.016 (README "Particle transport"): sigma* 4.57 and still rising at
+  // gdot t = 3 with p_t = rho c^2, 4.25 with p_t = rho c_flow^2.
+  flow.transport_speed_of_sound = speed_of_sound_for(scene, 0.0);
   if (scene.sph.transport_velocity)
     fluid.transport_pressure = scene.sph.transport_pressure * scene.fluid.density *
-                               flow.speed_of_sound * flow.speed_of_sound;
+                               flow.transport_speed_of_sound * flow.transport_speed_of_sound;
   fluid.corrected_viscosity = scene.sph.corrected_viscosity;
   fluid.body_force_x = scene.flow.body_force;
   sph::SolverGeometry geometry;

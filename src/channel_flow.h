@@ -17,11 +17,12 @@ struct ChannelFlow {
   std::unique_ptr<sph::WCSPHSolver> solver;
   sph::LatticeInfo lattice;
   WallKinematics walls;
-  double spacing = 0;                            // dp [m]
-  double smoothing_length = 0;                   // h [m]
-  double speed_of_sound = 0;                     // c [m/s]
-  double time_step = 0;                          // dt [s], constant for the run
-  std::size_t bodies = 2;                        // walls (+ cylinders)
+  double spacing = 0;                  // dp [m]
+  double smoothing_length = 0;         // h [m]
+  double speed_of_sound = 0;           // c [m/s]
+  double transport_speed_of_sound = 0; // c_flow [m/s]: c without the magnetic loads, sets p_t
+  double time_step = 0;                // dt [s], constant for the run
+  std::size_t bodies = 2;              // walls (+ cylinders)
   sph::RigidCylinderDynamics cylinders{{}, 1.0}; // bodies 2, 3, ...: Newton-Euler
   sph::ContactModel contact;                     // repulsion between cylinders and walls
   double contact_time_step = 0;                  // dt limit of the contact stiffness [s] (0: none)

@@ -545,7 +545,8 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "positions only; auto = on with cylinders");
   prm.declare_entry("transport pressure", "1", Anything(),
                     "Background pressure p_t of the transport velocity as a fraction of "
-                    "rho0 c^2 (Adami et al. 2013 use p_t = rho0 c^2)");
+                    "rho0 c_flow^2, c_flow the speed of sound of the flow alone (without the "
+                    "cylinders' magnetic loads; Adami et al. 2013 use p_t = rho0 c^2)");
   prm.declare_entry("CFL number", "0.25", Anything(), "dt <= CFL h / (c + |v|max)");
   prm.declare_entry("viscous time step factor", "auto", Anything(),
                     "dt <= factor h^2 / nu; auto = 0.125, 0.0625 for free cylinders in a "

@@ -123,6 +123,10 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         << "  particles: " << result.particles << " (" << result.fluid_particles
         << " fluid), c = " << flow.speed_of_sound << " m/s, dt = " << dt
         << " s, steps = " << total_steps << ", threads = " << omp_get_max_threads() << "\n";
+    if (solver.fluid().transport_pressure > 0)
+      log << "  transport velocity: p_t = " << solver.fluid().transport_pressure << " Pa ("
+          << scene.sph.transport_pressure
+          << " rho c_flow^2, c_flow = " << flow.transport_speed_of_sound << " m/s)\n";
     if (scene.flow.body_force != 0)
       log << "  body force g = " << scene.flow.body_force
           << " m/s^2 along x (Poiseuille centreline speed g H^2/(8 nu) = "
@@ -517,6 +521,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   summary.set("particle_spacing", flow.spacing)
       .set("H_over_dp", static_cast<long>(flow.lattice.cells_y));
   summary.set("speed_of_sound", flow.speed_of_sound).set("time_step", dt);
+  summary.set("transport_pressure", solver.fluid().transport_pressure);
   if (scene.flow.body_force != 0)
     summary.set("body_force", scene.flow.body_force);
   summary.set("steps", result.steps).set("simulated_time", t_final);

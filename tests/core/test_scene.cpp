@@ -1,3 +1,4 @@
+#include "src/channel_flow.h"
 #include "src/scene.h"
 #include "src/units.h"
 
@@ -67,6 +68,22 @@ TEST(Scene, ParticleTransportAndTimeStepDefaultsFollowTheScene) {
   const Scene former = read_scene_from_string(cylinder, {"SPH/transport velocity=off"});
   EXPECT_FALSE(former.sph.transport_velocity);
   EXPECT_EQ(former.sph.background_pressure, 0.05);
+}
+
+// The transport pressure p_t = rho c_flow^2 follows the flow, not the cylinders' magnetic
+// loads: a load that raises c (Morris' body-force condition) leaves p_t alone.
+TEST(Scene, TransportPressureFollowsTheFlowNotTheMagneticLoad) {
+  const Scene scene = read_scene_from_string(
+      "subsection Particles\n set centers = 0.005, 0.0125\n set susceptibility = 1\nend\n"
+      "subsection SPH\n set particles per radius = 3\nend\n");
+  const double light_load = 0, heavy_load = 1e3; // magnetic force per cylinder mass [m/s^2]
+  const ChannelFlow light = build_channel_flow(scene, light_load);
+  const ChannelFlow heavy = build_channel_flow(scene, heavy_load);
+  EXPECT_GT(heavy.speed_of_sound, 3 * light.speed_of_sound);
+  EXPECT_DOUBLE_EQ(heavy.transport_speed_of_sound, light.speed_of_sound);
+  const double p_light = light.solver->fluid().transport_pressure;
+  EXPECT_DOUBLE_EQ(heavy.solver->fluid().transport_pressure, p_light);
+  EXPECT_NEAR(p_light, scene.fluid.density * std::pow(light.speed_of_sound, 2), 1e-12 * p_light);
 }
 
 namespace {

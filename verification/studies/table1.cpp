@@ -85,8 +85,9 @@ int run_table1(const StudyOptions& options) {
       "of a/18.75 (the paper's dp) at every resolution, fluid started in the linear shear "
       "profile, neutrally buoyant cylinders (Newton-Euler), contact range a/18.75 and "
       "strength 100, magnetic field re-solved after 0.01 a of motion (forces held in "
-      "between), transport velocity with p_t = rho c^2 and no background pressure in the "
-      "equation of state. sigma* = mean of both wall stresses "
+      "between), transport velocity with p_t = rho c_flow^2 (c_flow: the speed of sound "
+      "without the magnetic loads) and no background pressure in the equation of state. "
+      "sigma* = mean of both wall stresses "
       "over the last 0.5 strain (up to gdot t = 3 simulated); steady_reached: three "
       "successive windows within 2e-3. Runs one after the other on 2 threads. The full "
       "study's rows start at a/dp = 9 (the a/dp = 6 run is the quick row); a stopped run "
@@ -170,7 +171,8 @@ int run_table1(const StudyOptions& options) {
 
 // ./magchain verify table1-sensitivity: the modelling and coupling parameters of the
 // chain runs varied one at a time around the table1 defaults (a/dp = 6, FE magnetics):
-// contact range and strength, and the magnetic re-solve distance; sigma*, tilt and gap.
+// contact range and strength, the transport pressure and the magnetic re-solve distance;
+// sigma*, tilt and gap.
 int run_table1_sensitivity(const StudyOptions& options) {
   struct Variant {
     std::string parameter, value;
@@ -179,8 +181,8 @@ int run_table1_sensitivity(const StudyOptions& options) {
                                          {"Contact/range", "0.0333333 mm"},
                                          {"Contact/range", "0.133333 mm"},
                                          {"Contact/strength", "300"},
-                                         {"SPH/background pressure", "0.01"},
-                                         {"SPH/background pressure", "0.02"},
+                                         {"SPH/transport pressure", "0.3"},
+                                         {"SPH/transport pressure", "3"},
                                          {"Magnetics/re-solve distance", "0.003"},
                                          {"Magnetics/re-solve distance", "0.03"}};
   const std::vector<double> masons =
@@ -205,11 +207,9 @@ int run_table1_sensitivity(const StudyOptions& options) {
   const std::string notes =
       "cases/table1_chain8.prm at a/dp = 6 with FE magnetics, one parameter changed per row "
       "(baseline: Contact/range = a/18.75 = 0.0667 mm, Contact/strength = 100, "
-      "Magnetics/re-solve distance = 0.01 a) with the former particle transport: "
-      "SPH/transport velocity = off, the background pressure 0.05 rho c^2 in the equation "
-      "of state, SPH/viscous time step factor = 0.125 (pinned, so that the rows stay "
-      "reproducible; the sensitivity around the transport velocity is still to be run). "
-      "sigma* over the last 0.5 of gdot t = 3.";
+      "SPH/transport pressure = 1 (p_t = rho c_flow^2, c_flow the speed of sound without "
+      "the magnetic loads), Magnetics/re-solve distance = 0.01 a). sigma* over the last 0.5 "
+      "of gdot t = 3 (or earlier if steady).";
   auto write = [&](ResultsTable& t) {
     t.write(options.results_directory, "Table 1 chain: sensitivity to model parameters", command,
             notes);
@@ -222,8 +222,6 @@ int run_table1_sensitivity(const StudyOptions& options) {
             "Magnetics/solver=fe",
             "Magnetics/Mason number=" + ResultsTable::number(run.mason),
             "SPH/particles per radius=6",
-            "SPH/transport velocity=off",
-            "SPH/viscous time step factor=0.125",
             "Output/directory=build/verification/table1-sensitivity/run" + std::to_string(k)};
         if (run.variant.parameter != "baseline")
           overrides.push_back(run.variant.parameter + "=" + run.variant.value);
