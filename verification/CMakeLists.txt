@@ -6,11 +6,14 @@ add_library(magchain_reference STATIC ${MAGCHAIN_REFERENCE_SOURCES})
 target_include_directories(magchain_reference PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(magchain_reference PUBLIC Eigen3::Eigen)
 target_compile_options(magchain_reference PRIVATE -O2)
-# The Stokes-flow cylinder reference is a deal.II program of its own (no SPH, no fem/);
+# The Stokes-flow references (reference/stokes_*.cpp) are a deal.II program of their own (no
+# SPH; of fem/ only the fitted mesh generator, for the chain's geometry);
 # deal_ii_setup_target uses the plain target_link_libraries signature, hence its own target.
-add_library(magchain_stokes_reference STATIC ${CMAKE_CURRENT_SOURCE_DIR}/reference/stokes_cylinder.cpp)
+file(GLOB MAGCHAIN_STOKES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/stokes_*.cpp)
+add_library(magchain_stokes_reference STATIC ${MAGCHAIN_STOKES_SOURCES})
 target_include_directories(magchain_stokes_reference PUBLIC ${CMAKE_SOURCE_DIR})
 deal_ii_setup_target(magchain_stokes_reference)
+target_link_libraries(magchain_stokes_reference magchain_fem)
 
 file(GLOB MAGCHAIN_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cpp)
 add_executable(magchain-verify main.cpp results_table.cpp case_runner.cpp ${MAGCHAIN_STUDY_SOURCES})

@@ -1,31 +1,17 @@
-// Taylor-Hood Stokes solver for one rigid cylinder in a periodic Couette channel or in a
-// concentric annulus (see stokes_cylinder.h for the problem, conventions and torque forms).
+// One rigid cylinder in a periodic Couette channel or in a concentric annulus: the meshes and
+// the solves (see stokes_cylinder.h for the problem, conventions and torque forms; the
+// Taylor-Hood solver is stokes_solver.h).
 #include "verification/reference/stokes_cylinder.h"
 
-#include <deal.II/base/function.h>
-#include <deal.II/base/quadrature_lib.h>
-#include <deal.II/dofs/dof_handler.h>
-#include <deal.II/dofs/dof_renumbering.h>
-#include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_q.h>
-#include <deal.II/fe/fe_system.h>
-#include <deal.II/fe/fe_values.h>
-#include <deal.II/fe/mapping_q.h>
+#include "verification/reference/stokes_solver.h"
+
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/manifold_lib.h>
 #include <deal.II/grid/tria.h>
-#include <deal.II/lac/affine_constraints.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/sparse_direct.h>
-#include <deal.II/lac/sparse_matrix.h>
-#include <deal.II/lac/sparsity_pattern.h>
-#include <deal.II/lac/vector.h>
-#include <deal.II/numerics/vector_tools.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 
 namespace magchain::reference {
@@ -42,287 +28,6 @@ constexpr types::boundary_id top_id = 2;      // channel wall y = H
 constexpr types::boundary_id left_id = 10;    // x = 0 (periodic with x = L)
 constexpr types::boundary_id right_id = 11;   // x = L
 constexpr types::manifold_id circle_manifold_id = 0, tfi_manifold_id = 1;
-
-// Prescribed rigid motions of the boundaries of one solve.
-struct BoundaryMotion {
-  double cylinder_omega = 0;      // rotation of the cylinder about c
-  double cylinder_u = 0;          // translation of the cylinder along x
-  double bottom_u = 0, top_u = 0; // channel walls: velocity (u, 0)
-  double outer_omega = 0;         // annulus: rotation of the outer circle about c
-  double body_force_x = 0;        // f = rho g along x in the fluid [N/m^3]
-};
-
-// What one solve returns: the load on the cylinder and the fluid's volume flux.
-struct SolveResult {
-  StokesLoad load;
-  double flux = 0; // (1/L) int_fluid u_x dx: the flux through a section [m^2/s]
-};
-
-// u = (u0, 0) + omega e_z x (x - c), p component 0 (masked out anyway).
-class RigidVelocity : public Function<2> {
-public:
-  RigidVelocity(const Point<2>& centre, double omega, double translation_x)
-      : Function<2>(3), centre_(centre), omega_(omega), translation_x_(translation_x) {}
-  double value(const Point<2>& x, const unsigned int component) const override {
-    if (component == 0)
-      return translation_x_ - omega_ * (x[1] - centre_[1]);
-    if (component == 1)
-      return omega_ * (x[0] - centre_[0]);
-    return 0;
-  }
-
-private:
-  Point<2> centre_;
-  double omega_, translation_x_;
-};
-
-// u = (0, 1): the test motion of the y force.
-class RigidTranslationY : public Function<2> {
-public:
-  RigidTranslationY() : Function<2>(3) {}
-  double value(const Point<2>&, const unsigned int component) const override {
-    return component == 1 ? 1.0 : 0.0;
-  }
-};
-
-class StokesCylinderSolver {
-public:
-  StokesCylinderSolver(Triangulation<2>& triangulation, const Point<2>& centre, double viscosity,
-                       const StokesOptions& options, bool periodic_in_x)
-      : triangulation_(triangulation), centre_(centre), viscosity_(viscosity),
-        fe_(FE_Q<2>(options.degree), 2, FE_Q<2>(options.degree - 1), 1),
-        mapping_(options.mapping_degree == 0 ? options.degree
-                                             : std::max(2u, options.mapping_degree)),
-        dof_handler_(triangulation), periodic_(periodic_in_x) {
-    if (options.degree < 2)
-      throw std::invalid_argument("StokesOptions::degree must be >= 2 (Taylor-Hood)");
-  }
-
-  /// One factorisation, one back-substitution per motion; load on the cylinder of each.
-  std::vector<SolveResult> solve(const std::vector<BoundaryMotion>& motions) {
-    dof_handler_.distribute_dofs(fe_);
-    DoFRenumbering::Cuthill_McKee(dof_handler_);
-    const auto n = dof_handler_.n_dofs();
-
-    // Homogeneous constraints fix the sparsity pattern and the pinned pressure DoF.
-    AffineConstraints<double> homogeneous;
-    pinned_pressure_dof_ = numbers::invalid_dof_index;
-    make_constraints(BoundaryMotion{}, homogeneous);
-    DynamicSparsityPattern dsp(n);
-    DoFTools::make_sparsity_pattern(dof_handler_, dsp, homogeneous, false);
-    SparsityPattern sparsity;
-    sparsity.copy_from(dsp);
-    SparseMatrix<double> matrix(sparsity);
-
-    std::vector<AffineConstraints<double>> constraints(motions.size());
-    std::vector<Vector<double>> rhs(motions.size(), Vector<double>(n));
-    for (std::size_t k = 0; k < motions.size(); ++k)
-      make_constraints(motions[k], constraints[k]);
-
-    const QGauss<2> quadrature(fe_.degree + 2);
-    FEValues<2> fe_values(mapping_, fe_, quadrature,
-                          update_gradients | update_values | update_JxW_values);
-    const FEValuesExtractors::Vector velocity(0);
-    const FEValuesExtractors::Scalar pressure(2);
-    const unsigned int dofs_per_cell = fe_.n_dofs_per_cell();
-    FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
-    Vector<double> cell_rhs(dofs_per_cell), cell_force(dofs_per_cell);
-    std::vector<types::global_dof_index> local_dofs(dofs_per_cell);
-    std::vector<SymmetricTensor<2, 2>> eps(dofs_per_cell);
-    std::vector<double> div(dofs_per_cell), psi(dofs_per_cell);
-    for (const auto& cell : dof_handler_.active_cell_iterators()) {
-      fe_values.reinit(cell);
-      cell_matrix = 0;
-      cell_force = 0;
-      for (unsigned int q = 0; q < quadrature.size(); ++q) {
-        for (unsigned int i = 0; i < dofs_per_cell; ++i) {
-          eps[i] = fe_values[velocity].symmetric_gradient(i, q);
-          div[i] = fe_values[velocity].divergence(i, q);
-          psi[i] = fe_values[pressure].value(i, q);
-          // int e_x . phi_i: the load vector of a unit body force along x
-          cell_force(i) += fe_values[velocity].value(i, q)[0] * fe_values.JxW(q);
-        }
-        for (unsigned int i = 0; i < dofs_per_cell; ++i)
-          for (unsigned int j = 0; j < dofs_per_cell; ++j)
-            cell_matrix(i, j) +=
-                (2 * viscosity_ * (eps[i] * eps[j]) - div[i] * psi[j] - psi[i] * div[j]) *
-                fe_values.JxW(q);
-      }
-      cell->get_dof_indices(local_dofs);
-      // The matrix does not depend on the Dirichlet values: assemble it with the first
-      // motion's constraints, the other right-hand sides from the same cell matrices.
-      cell_rhs.equ(motions[0].body_force_x, cell_force);
-      constraints[0].distribute_local_to_global(cell_matrix, cell_rhs, local_dofs, matrix, rhs[0]);
-      for (std::size_t k = 1; k < motions.size(); ++k) {
-        cell_rhs.equ(motions[k].body_force_x, cell_force);
-        constraints[k].distribute_local_to_global(cell_rhs, local_dofs, rhs[k], cell_matrix);
-      }
-    }
-
-    SparseDirectUMFPACK direct;
-    direct.initialize(matrix);
-    std::vector<SolveResult> results;
-    for (std::size_t k = 0; k < motions.size(); ++k) {
-      Vector<double> solution = rhs[k];
-      direct.solve(solution);
-      constraints[k].distribute(solution);
-      results.push_back({load(solution, motions[k].body_force_x), flux(solution)});
-    }
-    return results;
-  }
-
-  unsigned int n_dofs() const { return dof_handler_.n_dofs(); }
-
-private:
-  void make_constraints(const BoundaryMotion& motion, AffineConstraints<double>& constraints) {
-    constraints.clear();
-    DoFTools::make_hanging_node_constraints(dof_handler_, constraints);
-    if (periodic_)
-      DoFTools::make_periodicity_constraints(dof_handler_, left_id, right_id, 0, constraints);
-    const ComponentMask velocity_mask = fe_.component_mask(FEValuesExtractors::Vector(0));
-    VectorTools::interpolate_boundary_values(
-        mapping_, dof_handler_, cylinder_id,
-        RigidVelocity(centre_, motion.cylinder_omega, motion.cylinder_u), constraints,
-        velocity_mask);
-    if (periodic_) {
-      VectorTools::interpolate_boundary_values(mapping_, dof_handler_, bottom_id,
-                                               RigidVelocity(centre_, 0, motion.bottom_u),
-                                               constraints, velocity_mask);
-      VectorTools::interpolate_boundary_values(mapping_, dof_handler_, top_id,
-                                               RigidVelocity(centre_, 0, motion.top_u), constraints,
-                                               velocity_mask);
-    } else {
-      VectorTools::interpolate_boundary_values(mapping_, dof_handler_, bottom_id,
-                                               RigidVelocity(centre_, motion.outer_omega, 0),
-                                               constraints, velocity_mask);
-    }
-    // Velocity is prescribed on every non-periodic boundary, so p is fixed up to a constant
-    // (which exerts no torque): pin one pressure DoF that nothing else constrains.
-    if (pinned_pressure_dof_ == numbers::invalid_dof_index) {
-      std::vector<types::global_dof_index> local_dofs(fe_.n_dofs_per_cell());
-      for (const auto& cell : dof_handler_.active_cell_iterators()) {
-        cell->get_dof_indices(local_dofs);
-        for (unsigned int i = 0; i < local_dofs.size(); ++i)
-          if (fe_.system_to_component_index(i).first == 2 &&
-              !constraints.is_constrained(local_dofs[i])) {
-            pinned_pressure_dof_ = local_dofs[i];
-            break;
-          }
-        if (pinned_pressure_dof_ != numbers::invalid_dof_index)
-          break;
-      }
-    }
-    constraints.add_line(pinned_pressure_dof_);
-    constraints.close();
-  }
-
-  // Force and torque on the cylinder (see stokes_cylinder.h for both forms). The volume
-  // (reaction) form of a rigid test motion v_h (e_x, e_y or e_z x (x - c) at the circle's
-  // velocity DoFs, 0 at all others) follows from the weak form int sigma : grad v = int f . v
-  // + oint (sigma n_fluid) . v over the fluid, with n_cyl = -n_fluid on the circle:
-  //   oint (sigma n_cyl) . v_h ds = -int sigma(u_h, p_h) : grad v_h dx + int f . v_h dx.
-  StokesLoad load(const Vector<double>& solution, double body_force_x) const {
-    StokesLoad l;
-    const FEValuesExtractors::Vector velocity(0);
-    const FEValuesExtractors::Scalar pressure(2);
-
-    // Boundary form: oint sigma n_cyl ds and oint r x (sigma n_cyl) ds.
-    const QGauss<1> face_quadrature(fe_.degree + 2);
-    FEFaceValues<2> face_values(mapping_, fe_, face_quadrature,
-                                update_values | update_gradients | update_quadrature_points |
-                                    update_normal_vectors | update_JxW_values);
-    std::vector<Tensor<2, 2>> grad_u(face_quadrature.size());
-    std::vector<double> p(face_quadrature.size());
-    for (const auto& cell : dof_handler_.active_cell_iterators())
-      for (const auto f : cell->face_indices())
-        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == cylinder_id) {
-          face_values.reinit(cell, f);
-          face_values[velocity].get_function_gradients(solution, grad_u);
-          face_values[pressure].get_function_values(solution, p);
-          for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
-            Tensor<2, 2> sigma = viscosity_ * (grad_u[q] + transpose(grad_u[q]));
-            sigma[0][0] -= p[q];
-            sigma[1][1] -= p[q];
-            const Tensor<1, 2> traction = -(sigma * face_values.normal_vector(q));
-            const Tensor<1, 2> r = face_values.quadrature_point(q) - centre_;
-            const double ds = face_values.JxW(q);
-            l.force_x.boundary += traction[0] * ds;
-            l.force_y.boundary += traction[1] * ds;
-            l.torque.boundary += (r[0] * traction[1] - r[1] * traction[0]) * ds;
-          }
-        }
-
-    // Volume (reaction) form, one rigid test motion per component; only cells touching the
-    // circle contribute.
-    const QGauss<2> quadrature(fe_.degree + 2);
-    FEValues<2> fe_values(mapping_, fe_, quadrature,
-                          update_values | update_gradients | update_JxW_values);
-    std::vector<Tensor<2, 2>> grad_uh(quadrature.size()), grad_v(quadrature.size());
-    std::vector<Tensor<1, 2>> v(quadrature.size());
-    std::vector<double> ph(quadrature.size());
-    Vector<double> local_test(fe_.n_dofs_per_cell());
-    auto reaction = [&](const Function<2>& rigid_motion) {
-      std::map<types::global_dof_index, double> values;
-      VectorTools::interpolate_boundary_values(mapping_, dof_handler_, cylinder_id, rigid_motion,
-                                               values, fe_.component_mask(velocity));
-      Vector<double> test(dof_handler_.n_dofs());
-      for (const auto& [dof, value] : values)
-        test[dof] = value;
-      double sum = 0;
-      for (const auto& cell : dof_handler_.active_cell_iterators()) {
-        cell->get_dof_values(test, local_test);
-        if (local_test.linfty_norm() == 0)
-          continue;
-        fe_values.reinit(cell);
-        fe_values[velocity].get_function_gradients(solution, grad_uh);
-        fe_values[pressure].get_function_values(solution, ph);
-        fe_values[velocity].get_function_gradients(test, grad_v);
-        fe_values[velocity].get_function_values(test, v);
-        for (unsigned int q = 0; q < quadrature.size(); ++q) {
-          const Tensor<2, 2> sym = viscosity_ * (grad_uh[q] + transpose(grad_uh[q]));
-          sum += (-(scalar_product(sym, grad_v[q]) - ph[q] * trace(grad_v[q])) +
-                  body_force_x * v[q][0]) *
-                 fe_values.JxW(q);
-        }
-      }
-      return sum;
-    };
-    l.force_x.volume = reaction(RigidVelocity(centre_, 0, 1));
-    l.force_y.volume = reaction(RigidTranslationY());
-    l.torque.volume = reaction(RigidVelocity(centre_, 1, 0));
-    return l;
-  }
-
-  // (1/L) int_fluid u_x dx. For a fixed cylinder the flux through every section x = const is
-  // the same (div u = 0, no flow through walls or circle), so this is that flux.
-  double flux(const Vector<double>& solution) const {
-    const FEValuesExtractors::Vector velocity(0);
-    const QGauss<2> quadrature(fe_.degree + 2);
-    FEValues<2> fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
-    std::vector<Tensor<1, 2>> u(quadrature.size());
-    double sum = 0, x_min = 1e300, x_max = -1e300;
-    for (const auto& cell : dof_handler_.active_cell_iterators()) {
-      fe_values.reinit(cell);
-      fe_values[velocity].get_function_values(solution, u);
-      for (unsigned int q = 0; q < quadrature.size(); ++q)
-        sum += u[q][0] * fe_values.JxW(q);
-      for (const auto v : cell->vertex_indices()) {
-        x_min = std::min(x_min, cell->vertex(v)[0]);
-        x_max = std::max(x_max, cell->vertex(v)[0]);
-      }
-    }
-    return sum / (x_max - x_min);
-  }
-
-  Triangulation<2>& triangulation_;
-  Point<2> centre_;
-  double viscosity_;
-  FESystem<2> fe_;
-  MappingQ<2> mapping_;
-  DoFHandler<2> dof_handler_;
-  bool periodic_;
-  types::global_dof_index pinned_pressure_dof_ = numbers::invalid_dof_index;
-};
 
 // Channel [0, L] x [0, H] minus the disc of radius a centred at (L/2, y_c): plate_with_a_hole,
 // its square part of half-side s = min(L, H)/4 (transfinite interpolation towards the circle)
@@ -399,6 +104,19 @@ void make_channel_mesh(Triangulation<2>& triangulation, double a, double H, doub
   triangulation.refine_global(refinements);
 }
 
+// The channel's rigid boundaries, in this order: the cylinder (index 0), the bottom (1) and
+// the top (2) wall; periodic in x.
+StokesSolver channel_solver(Triangulation<2>& triangulation, const Point<2>& centre,
+                            double viscosity, const StokesOptions& options) {
+  return StokesSolver(triangulation, {{cylinder_id, centre}, {bottom_id, centre}, {top_id, centre}},
+                      viscosity, options, std::make_pair(left_id, right_id));
+}
+
+// The cylinder's motion and the walls sliding at (u_bottom, 0) and (u_top, 0).
+BoundaryMotion channel_motion(const RigidMotion& cylinder, double u_bottom, double u_top) {
+  return BoundaryMotion{{cylinder, {u_bottom, 0, 0}, {u_top, 0, 0}}, 0};
+}
+
 } // namespace
 
 StokesCylinderResult solve_channel_cylinder(double radius, double height, double length,
@@ -409,16 +127,13 @@ StokesCylinderResult solve_channel_cylinder(double radius, double height, double
   Triangulation<2> triangulation;
   make_channel_mesh(triangulation, radius, height, length, 0.5 * height, options.refinements);
   const Point<2> centre(0.5 * length, 0.5 * height);
-  StokesCylinderSolver solver(triangulation, centre, viscosity, options, true);
+  StokesSolver solver = channel_solver(triangulation, centre, viscosity, options);
   const double gdot = 1, U = 0.5 * gdot * height;
-  BoundaryMotion walls, turning;
-  walls.bottom_u = -U;
-  walls.top_u = U;
-  turning.cylinder_omega = 1;
+  const BoundaryMotion walls = channel_motion({}, -U, U), turning = channel_motion({0, 0, 1}, 0, 0);
   const auto solved = solver.solve({walls, turning});
   StokesCylinderResult r;
-  r.walls_moving = solved[0].load.torque;
-  r.cylinder_turning = solved[1].load.torque;
+  r.walls_moving = solver.load(solved[0], 0).torque;
+  r.cylinder_turning = solver.load(solved[1], 0).torque;
   r.ratio = (-r.walls_moving.volume / r.cylinder_turning.volume) / (-0.5 * gdot);
   r.ratio_boundary = (-r.walls_moving.boundary / r.cylinder_turning.boundary) / (-0.5 * gdot);
   r.cells = triangulation.n_active_cells();
@@ -436,20 +151,22 @@ FixedCylinderResult solve_fixed_cylinder(double radius, double height, double le
   Triangulation<2> triangulation;
   make_channel_mesh(triangulation, radius, height, length, centre_y, options.refinements);
   const Point<2> centre(0.5 * length, centre_y);
-  StokesCylinderSolver solver(triangulation, centre, viscosity, options, true);
+  StokesSolver solver = channel_solver(triangulation, centre, viscosity, options);
   const double gdot = 1, U = 0.5 * gdot * height;
-  BoundaryMotion shear, poiseuille, towed;
-  shear.bottom_u = -U;
-  shear.top_u = U;
+  const BoundaryMotion shear = channel_motion({}, -U, U), towed = channel_motion({1, 0, 0}, 0, 0);
+  BoundaryMotion poiseuille = channel_motion({}, 0, 0);
   poiseuille.body_force_x = 1;
-  towed.cylinder_u = 1;
   const auto solved = solver.solve({shear, poiseuille, towed});
   FixedCylinderResult r;
-  r.shear = solved[0].load;
-  r.poiseuille = solved[1].load;
-  r.poiseuille_flux = solved[1].flux;
-  r.towed = solved[2].load;
-  r.towed_flux = solved[2].flux;
+  r.shear = solver.load(solved[0], 0);
+  r.poiseuille = solver.load(solved[1], 0, poiseuille.body_force_x);
+  r.poiseuille_flux = solver.flux(solved[1]);
+  r.towed = solver.load(solved[2], 0);
+  r.towed_flux = solver.flux(solved[2]);
+  // sigma_xy = -F_top,x / L: the fluid drags the top wall (moving at +U) backwards.
+  const StokesIntegral top = solver.load(solved[0], 2).force_x;
+  r.shear_sigma_star = {-top.boundary / (length * viscosity * gdot),
+                        -top.volume / (length * viscosity * gdot)};
   r.cells = triangulation.n_active_cells();
   r.dofs = solver.n_dofs();
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -505,12 +222,11 @@ AnnulusResult solve_annulus(double inner_radius, double outer_radius, double vis
   triangulation.set_all_manifold_ids(0);
   triangulation.set_manifold(0, SphericalManifold<2>(centre));
   triangulation.refine_global(options.refinements);
-  StokesCylinderSolver solver(triangulation, centre, viscosity, options, false);
-  BoundaryMotion motion;
-  motion.cylinder_omega = omega_inner;
-  motion.outer_omega = omega_outer;
+  StokesSolver solver(triangulation, {{cylinder_id, centre}, {bottom_id, centre}}, viscosity,
+                      options, std::nullopt);
+  const BoundaryMotion motion{{{0, 0, omega_inner}, {0, 0, omega_outer}}, 0};
   AnnulusResult r;
-  r.torque = solver.solve({motion})[0].load.torque;
+  r.torque = solver.load(solver.solve({motion})[0], 0).torque;
   r.cells = triangulation.n_active_cells();
   r.dofs = solver.n_dofs();
   return r;

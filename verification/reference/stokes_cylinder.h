@@ -75,8 +75,9 @@ StokesCylinderResult solve_channel_cylinder(double radius, double height, double
 /// combination tends to Faxen's series (faxen_towed_cylinder_drag) as L grows.
 struct FixedCylinderResult {
   StokesLoad shear, poiseuille, towed;
-  double poiseuille_flux = 0; // (1/L) int_fluid u_x dx = flux through a section [m^2/s]
-  double towed_flux = 0;      // the same for the towed solve (fluid part only)
+  StokesIntegral shear_sigma_star; // shear: sigma_xy / (eta gdot) = -F_top,x / (L eta gdot)
+  double poiseuille_flux = 0;      // (1/L) int_fluid u_x dx = flux through a section [m^2/s]
+  double towed_flux = 0;           // the same for the towed solve (fluid part only)
   unsigned int cells = 0;
   unsigned int dofs = 0;
   double wall_time_s = 0;
