@@ -1,0 +1,70 @@
+#pragma once
+// Independent Stokes-flow reference for N rigid cylinders whose centres are held fixed in a
+// plane Couette channel [0, L] x [0, H], periodic in x, walls at y = 0 and y = H moving at
+// -U and +U (gdot = 2U/H = 1 1/s): the wall shear stress sigma* = sigma_xy / (eta gdot) of
+// the paper's Table 1 chain without magnetism. No SPH code: the Taylor-Hood solver of
+// stokes_solver.h on the fitted all-quad mesh of fem::generate_fitted_mesh (gmsh) with the
+// cylinder cells removed, the circles carried by SphericalManifolds, MappingQ(k), then
+// global refinement. Two flows:
+//   fixed:       no cylinder translates or turns;
+//   torque-free: the centres held, every cylinder turning freely. By linearity
+//                u = u_0 + sum_j Omega_j u_j (u_0: the fixed flow; u_j: walls at rest,
+//                cylinder j at Omega = 1, the others at rest), N + 1 solves on one
+//                factorisation; the rates solve the N x N system of zero torques
+//                T_i(u_0) + sum_j Omega_j T_i(u_j) = 0 (volume-form torques).
+// Wall shear stress, three ways (force of the fluid on the top wall F_top,x, per unit depth):
+//   sigma_xy = -F_top,x / L in the volume (reaction) form (test function e_x on the top
+//   wall's velocity DoFs) and in the boundary form (oint sigma n ds over the wall), and by
+//   the power balance of Stokes flow: the walls' power 2 U sigma_xy L is dissipated,
+//   sigma_xy = (1 / (gdot L H)) int 2 eta D:D dx, when the cylinders do no work (fixed, or
+//   torque-free). The minimum-dissipation theorem (Helmholtz-Korteweg) gives
+//   sigma*(torque-free) <= sigma*(fixed): freeing a constraint cannot raise the dissipation.
+#include "verification/reference/stokes_cylinder.h"
+
+#include <array>
+#include <vector>
+
+namespace magchain::reference {
+
+struct ChainChannel {
+  double radius = 0.00125;                    // a [m]
+  double height = 0.025;                      // H [m]
+  double length = 0.0125;                     // L [m]
+  double viscosity = 1;                       // eta [Pa s]
+  std::vector<std::array<double, 2>> centers; // [m], held fixed
+};
+
+/// n cylinders in a vertical line at x = L/2 centred on y = H/2, surface gaps `gap` between
+/// neighbours (the paper's Table 1 chain: n = 8, gap = a / 18.75).
+std::vector<std::array<double, 2>> vertical_chain_centers(unsigned int n, double radius, double gap,
+                                                          double length, double height);
+
+struct StokesChainOptions {
+  StokesOptions stokes;            // degree k, global refinements of the coarse mesh, mapping
+  double cylinder_mesh_size = 0.4; // coarse mesh: cell size on the circles [a]
+  double gap_cells = 1;            // coarse mesh: cells across the narrowest gap
+  double max_mesh_size = 2;        // coarse mesh: largest cell size [a]
+};
+
+struct ChainFlow {
+  std::vector<double> rotation_rates;         // Omega_i [1/s] at gdot = 1 (0: fixed)
+  std::vector<StokesLoad> cylinder_loads;     // force [N/m] and torque [N m/m] on cylinder i
+  StokesIntegral top_force_x, bottom_force_x; // x force of the fluid on each wall [N/m]
+  double dissipation = 0;                     // int 2 eta D:D dx [W/m]
+  StokesIntegral sigma_star;                  // -F_top,x / (L eta gdot), both forms
+  double sigma_star_dissipation = 0;          // dissipation / (eta gdot^2 L H)
+};
+
+struct StokesChainResult {
+  ChainFlow fixed, torque_free;
+  unsigned int coarse_cells = 0, cells = 0, dofs = 0;
+  double solver_residual = 0; // largest |b - A x| / |b| of the N + 1 solves
+  double mesh_time_s = 0, wall_time_s = 0;
+};
+
+/// Both flows for the chain in the channel (see above). Throws std::invalid_argument for
+/// overlapping cylinders or cylinders crossing a wall.
+StokesChainResult solve_channel_chain(const ChainChannel& channel,
+                                      const StokesChainOptions& options);
+
+} // namespace magchain::reference
