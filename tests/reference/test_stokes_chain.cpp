@@ -143,3 +143,19 @@ TEST(StokesChain, TorqueFreeChainDissipatesLessThanFixedChain) {
 }
 
 } // namespace
+
+// Linearity: the prescribed-rates flow with the torque-free rates is the torque-free flow
+// (same sigma*, zero torques), and with all rates zero it is the fixed flow.
+TEST(StokesChain, PrescribedRatesReproduceTheTorqueFreeAndFixedFlows) {
+  ChainChannel channel = table1_channel(3);
+  const auto free = solve_channel_chain(channel, coarse(2, 0));
+  channel.prescribed_rotation_rates = free.torque_free.rotation_rates;
+  const auto prescribed = solve_channel_chain(channel, coarse(2, 0));
+  EXPECT_NEAR(prescribed.prescribed.sigma_star.volume, free.torque_free.sigma_star.volume, 1e-10);
+  const double torque_scale = std::abs(free.fixed.cylinder_loads[0].torque.volume);
+  for (const auto& load : prescribed.prescribed.cylinder_loads)
+    EXPECT_NEAR(load.torque.volume, 0, 1e-8 * torque_scale);
+  channel.prescribed_rotation_rates.assign(3, 0.0);
+  const auto still = solve_channel_chain(channel, coarse(2, 0));
+  EXPECT_NEAR(still.prescribed.sigma_star.volume, free.fixed.sigma_star.volume, 1e-10);
+}

@@ -183,6 +183,14 @@ StokesChainResult solve_channel_chain(const ChainChannel& channel,
     torque_free.add(rates[j], solutions[j + 1]);
   result.torque_free =
       analyse(solver, torque_free, channel, std::vector<double>(rates.begin(), rates.end()));
+  if (!channel.prescribed_rotation_rates.empty()) {
+    if (channel.prescribed_rotation_rates.size() != n)
+      throw std::invalid_argument("solve_channel_chain: one prescribed rate per cylinder");
+    Vector<double> prescribed = solutions[0];
+    for (std::size_t j = 0; j < n; ++j)
+      prescribed.add(channel.prescribed_rotation_rates[j], solutions[j + 1]);
+    result.prescribed = analyse(solver, prescribed, channel, channel.prescribed_rotation_rates);
+  }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

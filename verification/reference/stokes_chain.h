@@ -11,7 +11,8 @@
 //                u = u_0 + sum_j Omega_j u_j (u_0: the fixed flow; u_j: walls at rest,
 //                cylinder j at Omega = 1, the others at rest), N + 1 solves on one
 //                factorisation; the rates solve the N x N system of zero torques
-//                T_i(u_0) + sum_j Omega_j T_i(u_j) = 0 (volume-form torques).
+//                T_i(u_0) + sum_j Omega_j T_i(u_j) = 0 (volume-form torques);
+//   prescribed:  (optional) the centres held, the rates given: u_0 + sum_j Omega_j u_j.
 // Wall shear stress, three ways (force of the fluid on the top wall F_top,x, per unit depth):
 //   sigma_xy = -F_top,x / L in the volume (reaction) form (test function e_x on the top
 //   wall's velocity DoFs) and in the boundary form (oint sigma n ds over the wall), and by
@@ -32,6 +33,9 @@ struct ChainChannel {
   double length = 0.0125;                     // L [m]
   double viscosity = 1;                       // eta [Pa s]
   std::vector<std::array<double, 2>> centers; // [m], held fixed
+  // Optional third flow: the centres held, cylinder i turning at Omega_i [1/s] (gdot = 1);
+  // empty: none. For rates measured elsewhere (e.g. a free chain of SPH, scaled by 1/gdot).
+  std::vector<double> prescribed_rotation_rates;
 };
 
 /// n cylinders in a vertical line at x = L/2 centred on y = H/2, surface gaps `gap` between
@@ -57,6 +61,7 @@ struct ChainFlow {
 
 struct StokesChainResult {
   ChainFlow fixed, torque_free;
+  ChainFlow prescribed; // with ChainChannel::prescribed_rotation_rates (if given)
   unsigned int coarse_cells = 0, cells = 0, dofs = 0;
   double solver_residual = 0; // largest |b - A x| / |b| of the N + 1 solves
   double mesh_time_s = 0, wall_time_s = 0;

@@ -1,0 +1,196 @@
+// ./magchain verify stokes-chain-configurations: the Stokes-flow sigma* of the Table 1 chain
+// in the configurations a free chain takes, to tell the hydrodynamic part of the Table 1
+// error from the chain's configuration. Every row holds the centres fixed
+// (verification/reference/stokes_chain.h) and gives sigma* with the cylinders not turning,
+// turning freely (torque-free), and, for the SPH configurations, turning at the rates SPH
+// measured. In steady state a free chain's centres are at rest and the magnetic forces only
+// hold them there, so the wall stress of the free chain is the Stokes stress of its
+// configuration with torque-free cylinders (Re_p = 0.00625).
+//   tilt rows: a straight chain of N = 8 through the channel centre, surface gaps a/18.75,
+//              turned by the tilt angle from the vertical (top end towards +x, the top
+//              wall's direction, as the flow tilts it);
+//   sph rows:  the mean centres and rotation rates of the last 0.5 strain of the Table 1
+//              quick runs (cylinders.csv of ./magchain verify table1 --quick --only
+//              fe_mn0.016_a6,fe_mn0.16_a6 at commit 1344bdf), constants below.
+#include "verification/reference/stokes_chain.h"
+#include "verification/results_table.h"
+#include "verification/study.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace magchain::verification {
+namespace {
+
+constexpr double a = 0.00125, H = 0.025, L = 0.0125, gap = a / 18.75, eta = 1;
+constexpr double sph_shear_rate = 0.8; // gdot0 of cases/table1_chain8.prm [1/s]
+
+struct MeasuredChain {
+  const char* name;
+  double sph_sigma_star;                        // the run's sigma* (table1.csv)
+  std::vector<std::array<double, 3>> cylinders; // x [m], y [m], Omega [1/s] at gdot0
+};
+// Means over gdot t in [2.5, 3] of cylinders.csv (200 samples), bottom cylinder first.
+const std::vector<MeasuredChain> measured = {
+    {"sph_mn0.016_a6",
+     4.3008,
+     {{5.5323139e-03, 3.6034895e-03, -0.54772},
+      {5.7404559e-03, 6.1449195e-03, -0.02097},
+      {5.9397054e-03, 8.6867083e-03, 0.00592},
+      {6.1323278e-03, 1.1228651e-02, 0.00452},
+      {6.3167845e-03, 1.3770268e-02, 0.00383},
+      {6.5091840e-03, 1.6312231e-02, 0.00547},
+      {6.7086601e-03, 1.8854008e-02, -0.01867},
+      {6.9176506e-03, 2.1395372e-02, -0.55173}}},
+    {"sph_mn0.16_a6",
+     2.7399,
+     {{1.4553449e-03, 4.9404394e-03, -0.36012},
+      {2.9114052e-03, 7.0466155e-03, -0.01304},
+      {4.2471654e-03, 9.2274922e-03, -0.00227},
+      {5.5838040e-03, 1.1406721e-02, -0.01814},
+      {6.9045451e-03, 1.3593175e-02, -0.01819},
+      {8.2409944e-03, 1.5772515e-02, -0.00258},
+      {9.5766938e-03, 1.7953423e-02, -0.01401},
+      {1.1035191e-02, 2.0058010e-02, -0.36384}}},
+};
+
+// SPH runs with the cylinders HELD in the sph_mn0.016_a6 configuration (no field; all
+// turning at one prescribed rate or not at all): sigma* of summary.json, measured once
+// (commit of this study, one thread), not rerun by the study. Command:
+//   ./magchain run cases/table1_chain8.prm --set "Particles/fixed=true" --set "Magnetics/Mason
+//   number=inf" --set "Time/end strain=2" --set "SPH/threads=1" --set "Particles/chain
+//   cylinders=0" --set "Particles/centers=<the 8 centres above>"
+//   [--set "Particles/angular velocity=-0.55 1/s"]
+struct HeldRun {
+  const char* name;
+  double omega; // [1/s] at gdot0, every cylinder
+  double sph_sigma_star;
+};
+const std::vector<HeldRun> held_runs = {
+    {"sph_mn0.016_a6 held still", 0.0, 4.09457},
+    {"sph_mn0.016_a6 held turning at -0.55 1/s", -0.55, 4.01348}};
+
+std::vector<std::array<double, 2>> tilted_chain(unsigned int n, double tilt_deg) {
+  const double pitch = 2 * a + gap, t = tilt_deg * M_PI / 180;
+  std::vector<std::array<double, 2>> centers;
+  for (unsigned int k = 0; k < n; ++k) {
+    const double s = (k - 0.5 * (n - 1)) * pitch;
+    centers.push_back({{0.5 * L + s * std::sin(t), 0.5 * H + s * std::cos(t)}});
+  }
+  return centers;
+}
+
+double chain_tilt_deg(const std::vector<std::array<double, 2>>& c) {
+  // least-squares line x = x0 + m y through the centres; tilt = atan(m)
+  double sy = 0, sx = 0, syy = 0, sxy = 0;
+  for (const auto& p : c) {
+    sx += p[0];
+    sy += p[1];
+    syy += p[1] * p[1];
+    sxy += p[0] * p[1];
+  }
+  const double n = c.size();
+  return std::atan((n * sxy - sx * sy) / (n * syy - sy * sy)) * 180 / M_PI;
+}
+
+std::string rates_list(const std::vector<double>& rates) {
+  std::ostringstream s; // Omega_i / (-gdot/2), gdot = 1
+  for (std::size_t i = 0; i < rates.size(); ++i)
+    s << (i ? ";" : "") << ResultsTable::number(rates[i] / -0.5, 4);
+  return s.str();
+}
+
+int run_stokes_chain_configurations(const StudyOptions& options) {
+  // Q2, one refinement: within 2e-5 of the converged sigma* for the vertical chain
+  // (verify stokes-chain: 4.206367 against 4.2062832).
+  reference::StokesChainOptions solver_options;
+  solver_options.stokes.degree = 2;
+  solver_options.stokes.refinements = options.quick ? 0 : 1;
+  const std::vector<double> tilts =
+      options.quick ? std::vector<double>{0, 10} : std::vector<double>{0, 2.5, 5, 10, 20, 30};
+
+  ResultsTable table("stokes-chain-configurations",
+                     {"configuration", "tilt_deg", "dofs", "sigma_star_fixed",
+                      "sigma_star_torque_free", "sigma_star_sph_rates", "sph_sigma_star",
+                      "torque_free_rates_over_minus_half_gdot", "sph_rates_over_minus_half_gdot",
+                      "wall_time_s", "quick"});
+  const std::string command = std::string("./magchain verify stokes-chain-configurations") +
+                              (options.quick ? " --quick" : "");
+  const std::string notes =
+      "Table 1 geometry (H = 25 mm, L = 12.5 mm, a = 1.25 mm, N = 8), Stokes flow, centres "
+      "held fixed, deal.II Taylor-Hood Q2/Q1 on the fitted gmsh mesh with " +
+      std::to_string(solver_options.stokes.refinements) +
+      " global refinement(s) (verification/reference/stokes_chain.h; the vertical chain is "
+      "within 2e-5 of its converged sigma*, verify stokes-chain). tilt rows: straight chain, "
+      "surface gaps a/18.75, through the channel centre, tilted from the vertical with its "
+      "top end towards +x. sph rows: the mean centres and rates of the last 0.5 strain of the "
+      "Table 1 quick runs (./magchain verify table1 --quick --only fe_mn0.016_a6,fe_mn0.16_a6 "
+      "at commit 1344bdf; constants in verification/studies/stokes_chain_configurations.cpp), "
+      "tilt_deg = that of the least-squares line. sigma_star_fixed: cylinders not turning; "
+      "sigma_star_torque_free: turning freely (the steady free chain's value for that "
+      "configuration); sigma_star_sph_rates: turning at SPH's measured rates (scaled to "
+      "gdot = 1); sph_sigma_star: the SPH run's own sigma*. held rows: SPH runs with the "
+      "cylinders held in the sph_mn0.016_a6 configuration, no field, not turning or all "
+      "turning at -0.55 1/s (the free chain's end cylinders), 'SPH rates' = those rates "
+      "(commands in the source). Rates as Omega_i / (-gdot/2), bottom cylinder first.";
+
+  auto solve = [&](const std::string& name, const std::vector<std::array<double, 2>>& centers,
+                   const std::vector<double>& sph_rates, double sph_sigma) {
+    reference::ChainChannel channel;
+    channel.radius = a;
+    channel.height = H;
+    channel.length = L;
+    channel.viscosity = eta;
+    channel.centers = centers;
+    channel.prescribed_rotation_rates = sph_rates;
+    const auto r = reference::solve_channel_chain(channel, solver_options);
+    const bool with_sph = !sph_rates.empty();
+    table.add_row({name, ResultsTable::number(chain_tilt_deg(centers), 4), std::to_string(r.dofs),
+                   ResultsTable::number(r.fixed.sigma_star.volume, 7),
+                   ResultsTable::number(r.torque_free.sigma_star.volume, 7),
+                   with_sph ? ResultsTable::number(r.prescribed.sigma_star.volume, 7) : "nan",
+                   with_sph ? ResultsTable::number(sph_sigma, 5) : "nan",
+                   rates_list(r.torque_free.rotation_rates),
+                   with_sph ? rates_list(sph_rates) : "nan", ResultsTable::number(r.wall_time_s, 3),
+                   options.quick ? "1" : "0"});
+    std::cerr << "stokes-chain-configurations: " << name << ": sigma* fixed "
+              << r.fixed.sigma_star.volume << ", torque-free " << r.torque_free.sigma_star.volume
+              << (with_sph ? ", SPH rates " + std::to_string(r.prescribed.sigma_star.volume) : "")
+              << ", " << r.wall_time_s << " s\n";
+    table.write(options.results_directory,
+                "Stokes sigma* of the Table 1 chain in the configurations of a free chain", command,
+                notes);
+  };
+  for (const auto& m : measured) {
+    std::vector<std::array<double, 2>> centers;
+    std::vector<double> rates;
+    for (const auto& c : m.cylinders) {
+      centers.push_back({{c[0], c[1]}});
+      rates.push_back(c[2] / sph_shear_rate);
+    }
+    solve(m.name, centers, rates, m.sph_sigma_star);
+  }
+  for (const auto& held : held_runs) {
+    std::vector<std::array<double, 2>> centers;
+    for (const auto& c : measured.front().cylinders)
+      centers.push_back({{c[0], c[1]}});
+    solve(held.name, centers, std::vector<double>(centers.size(), held.omega / sph_shear_rate),
+          held.sph_sigma_star);
+  }
+  for (const double tilt : tilts)
+    solve("straight tilt " + ResultsTable::number(tilt) + " deg", tilted_chain(8, tilt), {}, 0);
+  std::cerr << "wrote " << options.results_directory << "/stokes-chain-configurations.{csv,md}\n";
+  return 0;
+}
+
+const StudyRegistration registration(
+    "stokes-chain-configurations",
+    "Stokes sigma* of the Table 1 chain in free-chain configurations (tilted straight chains, "
+    "SPH's steady positions and rotation rates), centres held",
+    run_stokes_chain_configurations);
+
+} // namespace
+} // namespace magchain::verification
