@@ -82,7 +82,8 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   // shift dv~ = dt/2 b grows like p_t, so p_t = rho c^2 would shift the particles ten
   // times harder at Mn = 0.016 than at Mn = 0.16 for the same flow. Measured on Table 1,
   // a/dp = 6, Mn = 0.016 (README "Particle transport"): sigma* 4.57 and still rising at
-  // gdot t = 3 with p_t = rho c^2, 4.25 with p_t = rho c_flow^2.
+  // gdot t = 3 with p_t = rho c^2, 4.30 with p_t = rho c_flow^2 (verify table1 --quick),
+  // and within 0.1 % of that with 0.3 rho c_flow^2 (verify table1-sensitivity).
   flow.transport_speed_of_sound = speed_of_sound_for(scene, 0.0);
   if (scene.sph.transport_velocity)
     fluid.transport_pressure = scene.sph.transport_pressure * scene.fluid.density *
