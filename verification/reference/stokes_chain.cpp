@@ -126,10 +126,13 @@ ChainFlow analyse(const StokesSolver& solver, const Vector<double>& solution,
 } // namespace
 
 std::vector<std::array<double, 2>> vertical_chain_centers(unsigned int n, double radius, double gap,
-                                                          double length, double height) {
+                                                          double length, double height,
+                                                          double tilt) {
   std::vector<std::array<double, 2>> centers;
-  for (unsigned int k = 0; k < n; ++k)
-    centers.push_back({{0.5 * length, 0.5 * height + (k - 0.5 * (n - 1.0)) * (2 * radius + gap)}});
+  for (unsigned int k = 0; k < n; ++k) {
+    const double s = (k - 0.5 * (n - 1.0)) * (2 * radius + gap); // along the chain
+    centers.push_back({{0.5 * length + s * std::sin(tilt), 0.5 * height + s * std::cos(tilt)}});
+  }
   return centers;
 }
 

@@ -38,10 +38,12 @@ struct ChainChannel {
   std::vector<double> prescribed_rotation_rates;
 };
 
-/// n cylinders in a vertical line at x = L/2 centred on y = H/2, surface gaps `gap` between
-/// neighbours (the paper's Table 1 chain: n = 8, gap = a / 18.75).
+/// n cylinders in a straight line through (L/2, H/2), surface gaps `gap` between
+/// neighbours, turned by `tilt` [rad] from the vertical with the top end towards +x (the
+/// paper's Table 1 chain: n = 8, gap = a / 18.75, tilt 0).
 std::vector<std::array<double, 2>> vertical_chain_centers(unsigned int n, double radius, double gap,
-                                                          double length, double height);
+                                                          double length, double height,
+                                                          double tilt = 0);
 
 struct StokesChainOptions {
   StokesOptions stokes;            // degree k, global refinements of the coarse mesh, mapping

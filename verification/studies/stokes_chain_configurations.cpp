@@ -59,7 +59,8 @@ const std::vector<MeasuredChain> measured = {
 
 // SPH runs with the cylinders HELD in the sph_mn0.016_a6 configuration (no field; all
 // turning at one prescribed rate or not at all): sigma* of summary.json, measured once
-// (commit of this study, one thread), not rerun by the study. Command:
+// (built at commit d09b096, whose SPH code is that of this study; one thread), not rerun by the
+// study. Command:
 //   ./magchain run cases/table1_chain8.prm --set "Particles/fixed=true" --set "Magnetics/Mason
 //   number=inf" --set "Time/end strain=2" --set "SPH/threads=1" --set "Particles/chain
 //   cylinders=0" --set "Particles/centers=<the 8 centres above>"
@@ -72,16 +73,6 @@ struct HeldRun {
 const std::vector<HeldRun> held_runs = {
     {"sph_mn0.016_a6 held still", 0.0, 4.09457},
     {"sph_mn0.016_a6 held turning at -0.55 1/s", -0.55, 4.01348}};
-
-std::vector<std::array<double, 2>> tilted_chain(unsigned int n, double tilt_deg) {
-  const double pitch = 2 * a + gap, t = tilt_deg * M_PI / 180;
-  std::vector<std::array<double, 2>> centers;
-  for (unsigned int k = 0; k < n; ++k) {
-    const double s = (k - 0.5 * (n - 1)) * pitch;
-    centers.push_back({{0.5 * L + s * std::sin(t), 0.5 * H + s * std::cos(t)}});
-  }
-  return centers;
-}
 
 double chain_tilt_deg(const std::vector<std::array<double, 2>>& c) {
   // least-squares line x = x0 + m y through the centres; tilt = atan(m)
@@ -181,7 +172,8 @@ int run_stokes_chain_configurations(const StudyOptions& options) {
           held.sph_sigma_star);
   }
   for (const double tilt : tilts)
-    solve("straight tilt " + ResultsTable::number(tilt) + " deg", tilted_chain(8, tilt), {}, 0);
+    solve("straight tilt " + ResultsTable::number(tilt) + " deg",
+          reference::vertical_chain_centers(8, a, gap, L, H, tilt * M_PI / 180), {}, 0);
   std::cerr << "wrote " << options.results_directory << "/stokes-chain-configurations.{csv,md}\n";
   return 0;
 }
