@@ -7,10 +7,12 @@ target_link_libraries(magchain_sph PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_compile_options(magchain_sph PRIVATE ${MAGCHAIN_FAST_FLAGS})
 if(MAGCHAIN_NATIVE)
   target_compile_options(magchain_sph PRIVATE -march=native)
-  # With AVX Eigen would align heap blocks to 32/64 bytes in its inline allocators, while
-  # the rest of the program (built for the baseline x86-64) uses 16: the two inline
-  # definitions must agree (one-definition rule), or memory allocated by one is freed by
-  # the other. Keep Eigen's baseline alignment in sph/.
+  # With AVX Eigen aligns heap blocks to 32/64 bytes in its inline allocators, while the
+  # rest of the program (built for the baseline x86-64) uses 16 and plain malloc/free. The
+  # defines below keep fixed-size objects at 16, but Eigen 3.4 still aligns heap blocks to
+  # the ideal (EIGEN_DEFAULT_ALIGN_BYTES = max(ideal, EIGEN_MAX_ALIGN_BYTES)): memory Eigen
+  # allocates in sph/ must not be freed outside it. So sph/'s interfaces pass no Eigen
+  # objects (plain std::vector; Eigen::Map inside), and its Eigen temporaries stay local.
   target_compile_definitions(magchain_sph PRIVATE EIGEN_MAX_ALIGN_BYTES=16
                                                   EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 endif()

@@ -51,7 +51,7 @@ void find_lubricated_gaps(const std::vector<std::array<double, 2>>& centres, dou
       g.normal_x = dx / distance;
       g.normal_y = dy / distance;
       g.gap = gap;
-      g.arm = 0.5 * distance; // a + h0/2
+      g.arm = 0.5 * distance;                                          // a + h0/2
       g.resistance = subgrid_gap_resistance(model, 0.5 * radius, gap); // R = a/2
       gaps.push_back(g);
     }
@@ -83,12 +83,13 @@ struct FilmMode {
   int bodies = 1;
 };
 
-void add_mode(const FilmMode& mode, double coefficient, Eigen::MatrixXd& resistance) {
+void add_mode(const FilmMode& mode, double coefficient, std::size_t unknowns,
+              std::vector<double>& resistance) {
   for (int a = 0; a < mode.bodies; ++a)
     for (int b = 0; b < mode.bodies; ++b)
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
-          resistance(3 * mode.body[a] + r, 3 * mode.body[b] + c) +=
+          resistance[(3 * mode.body[a] + r) * unknowns + 3 * mode.body[b] + c] +=
               coefficient * mode.g[a][r] * mode.g[b][c];
 }
 
@@ -119,8 +120,7 @@ GapModes gap_modes(const LubricatedGap& gap, double bottom_wall_velocity,
     m.first_slip.g[1][0] = -0.5 * tx, m.first_slip.g[1][1] = -0.5 * ty;
     // U_2 = t . (v_j - v_i)/2 - l omega_j
     m.second_slip.g[0][0] = -0.5 * tx, m.second_slip.g[0][1] = -0.5 * ty;
-    m.second_slip.g[1][0] = 0.5 * tx, m.second_slip.g[1][1] = 0.5 * ty,
-    m.second_slip.g[1][2] = -l;
+    m.second_slip.g[1][0] = 0.5 * tx, m.second_slip.g[1][1] = 0.5 * ty, m.second_slip.g[1][2] = -l;
   } else {
     for (FilmMode* mode : {&m.normal, &m.first_slip, &m.second_slip})
       mode->body[0] = gap.first;
@@ -135,11 +135,11 @@ GapModes gap_modes(const LubricatedGap& gap, double bottom_wall_velocity,
   return m;
 }
 
-double mode_value(const FilmMode& mode, const Eigen::VectorXd& q) {
+double mode_value(const FilmMode& mode, const std::vector<double>& q) {
   double value = 0;
   for (int a = 0; a < mode.bodies; ++a)
     for (int r = 0; r < 3; ++r)
-      value += mode.g[a][r] * q(3 * mode.body[a] + r);
+      value += mode.g[a][r] * q[3 * mode.body[a] + r];
   return value;
 }
 
@@ -147,24 +147,24 @@ double mode_value(const FilmMode& mode, const Eigen::VectorXd& q) {
 
 void assemble_lubrication(const std::vector<LubricatedGap>& gaps, std::size_t cylinder_count,
                           double bottom_wall_velocity, double top_wall_velocity,
-                          Eigen::MatrixXd& resistance, Eigen::VectorXd& drive) {
-  const Eigen::Index n = static_cast<Eigen::Index>(3 * cylinder_count);
-  resistance.setZero(n, n);
-  drive.setZero(n);
+                          std::vector<double>& resistance, std::vector<double>& drive) {
+  const std::size_t n = 3 * cylinder_count;
+  resistance.assign(n * n, 0.0); // no reallocation once sized
+  drive.assign(n, 0.0);
   for (const LubricatedGap& gap : gaps) {
     const GapModes m = gap_modes(gap, bottom_wall_velocity, top_wall_velocity);
     const double c_n = gap.resistance.normal, c_t = gap.resistance.tangential;
-    add_mode(m.normal, c_n, resistance);
-    add_mode(m.first_slip, 2.0 * c_t, resistance);
-    add_mode(m.second_slip, 2.0 * c_t, resistance);
+    add_mode(m.normal, c_n, n, resistance);
+    add_mode(m.first_slip, 2.0 * c_t, n, resistance);
+    add_mode(m.second_slip, 2.0 * c_t, n, resistance);
     // f = -dP/2/dq: the wall's part of U_2 drives the cylinder, -2 c_t offset g_2.
     for (int r = 0; r < 3; ++r)
-      drive(3 * gap.first + r) -= 2.0 * c_t * m.second_slip_offset * m.second_slip.g[0][r];
+      drive[3 * gap.first + r] -= 2.0 * c_t * m.second_slip_offset * m.second_slip.g[0][r];
   }
 }
 
 std::array<double, 2> wall_lubrication_forces(const std::vector<LubricatedGap>& gaps,
-                                              const Eigen::VectorXd& velocities,
+                                              const std::vector<double>& velocities,
                                               double bottom_wall_velocity,
                                               double top_wall_velocity) {
   std::array<double, 2> wall_force{0.0, 0.0};

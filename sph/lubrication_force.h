@@ -35,8 +35,6 @@
 // the bodies' update treats (3) implicitly (RigidCylinderDynamics::advance).
 #pragma once
 
-#include <Eigen/Dense>
-
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -79,17 +77,20 @@ void find_lubricated_gaps(const std::vector<std::array<double, 2>>& centres, dou
                           double length, double height, const LubricationModel& model,
                           std::vector<LubricatedGap>& gaps);
 
-/// The resistance form (3) for `cylinder_count` cylinders: resistance (3N x 3N) and drive
-/// (3N), unknowns ordered (v_x, v_y, omega) per cylinder; the walls move along x at
-/// `bottom_wall_velocity` and `top_wall_velocity` [m/s].
+/// The resistance form (3) for `cylinder_count` cylinders: resistance (3N x 3N, row r at
+/// resistance[r * 3N]) and drive (3N), unknowns ordered (v_x, v_y, omega) per cylinder; the
+/// walls move along x at `bottom_wall_velocity` and `top_wall_velocity` [m/s]. Plain
+/// vectors: sph/ is built with -march=native, the rest of the program is not, and Eigen
+/// 3.4 aligns heap blocks differently in the two (sph/CMakeLists.txt), so no Eigen-owned
+/// memory crosses the library's interface.
 void assemble_lubrication(const std::vector<LubricatedGap>& gaps, std::size_t cylinder_count,
                           double bottom_wall_velocity, double top_wall_velocity,
-                          Eigen::MatrixXd& resistance, Eigen::VectorXd& drive);
+                          std::vector<double>& resistance, std::vector<double>& drive);
 
 /// x force of the films on the two walls [N/m] (the reaction of the cylinders' wall-gap
 /// forces) for cylinder velocities `velocities` (3N, as above).
 std::array<double, 2> wall_lubrication_forces(const std::vector<LubricatedGap>& gaps,
-                                              const Eigen::VectorXd& velocities,
+                                              const std::vector<double>& velocities,
                                               double bottom_wall_velocity,
                                               double top_wall_velocity);
 

@@ -1,5 +1,7 @@
 #include "rigid_cylinders.h"
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -20,9 +22,59 @@ RigidCylinderDynamics::RigidCylinderDynamics(std::vector<RigidCylinder> cylinder
     : cylinders_(std::move(cylinders)), length_(periodic_length) {
   if (!(periodic_length > 0))
     throw std::invalid_argument("RigidCylinderDynamics: periodic length must be > 0");
-  for (const auto& c : cylinders_)
+  long unknowns = 0;
+  for (const auto& c : cylinders_) {
     if (!c.fixed && !(c.mass > 0 && c.moment_of_inertia > 0))
       throw std::invalid_argument("RigidCylinderDynamics: a free cylinder needs mass > 0");
+    free_index_.push_back(c.fixed ? -1 : unknowns);
+    unknowns += c.fixed ? 0 : 3;
+  }
+  system_.resize(static_cast<std::size_t>(unknowns * unknowns));
+  new_velocities_.resize(static_cast<std::size_t>(unknowns));
+}
+
+void RigidCylinderDynamics::solve_implicit_kick(double kick,
+                                                const std::vector<CylinderForce>& loads,
+                                                const LinearResistance& implicit_load) {
+  const std::size_t all = 3 * cylinders_.size();
+  if (implicit_load.resistance.size() != all * all || implicit_load.drive.size() != all)
+    throw std::invalid_argument("RigidCylinderDynamics::advance: the implicit load needs 3N x 3N "
+                                "entries (v_x, v_y, omega per cylinder)");
+  const auto unknowns = static_cast<Eigen::Index>(new_velocities_.size());
+  Eigen::Map<Eigen::MatrixXd> system(system_.data(), unknowns, unknowns);
+  Eigen::Map<Eigen::VectorXd> velocities(new_velocities_.data(), unknowns);
+  // (M + kick R_ff) q_f^new = M q_f^old + kick (F_f + drive_f - R_fc q_c)
+  for (std::size_t i = 0; i < cylinders_.size(); ++i) {
+    const long row = free_index_[i];
+    if (row < 0)
+      continue;
+    const RigidCylinder& ci = cylinders_[i];
+    const double inertia[3] = {ci.mass, ci.mass, ci.moment_of_inertia};
+    const double velocity[3] = {ci.vx, ci.vy, ci.omega};
+    const double load[3] = {loads[i].force_x, loads[i].force_y, loads[i].torque};
+    for (int r = 0; r < 3; ++r) {
+      const std::size_t global_row = 3 * i + r;
+      const double* resistance_row = &implicit_load.resistance[global_row * all];
+      double rhs = inertia[r] * velocity[r] + kick * (load[r] + implicit_load.drive[global_row]);
+      for (std::size_t j = 0; j < cylinders_.size(); ++j) {
+        const long column = free_index_[j];
+        for (int c = 0; c < 3; ++c) {
+          const double coupling = kick * resistance_row[3 * j + c];
+          if (column >= 0)
+            system(row + r, column + c) = coupling + (i == j && r == c ? inertia[r] : 0.0);
+          else if (c == 2) // a fixed cylinder: at rest, turning at its prescribed rate
+            rhs -= coupling * cylinders_[j].omega;
+        }
+      }
+      velocities(row + r) = rhs;
+    }
+  }
+  // M + kick R_ff is symmetric positive definite: Cholesky in place, no allocation.
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> cholesky(system);
+  if (cholesky.info() != Eigen::Success)
+    throw std::runtime_error("RigidCylinderDynamics: the implicit body update's matrix "
+                             "M + dt R is not positive definite");
+  cholesky.solveInPlace(velocities);
 }
 
 void RigidCylinderDynamics::motions_at_step(std::vector<RigidMotion>& motions,
@@ -51,11 +103,13 @@ void RigidCylinderDynamics::motions_at_step(std::vector<RigidMotion>& motions,
 
 void RigidCylinderDynamics::advance(double dt, const std::vector<CylinderForce>& loads,
                                     std::vector<RigidDisplacement>& displacements,
-                                    std::size_t first) {
+                                    std::size_t first, const LinearResistance* implicit_load) {
   if (loads.size() != cylinders_.size())
     throw std::invalid_argument("RigidCylinderDynamics::advance: one load per cylinder expected");
   displacements.resize(first + cylinders_.size());
   const double kick = started_ ? dt : 0.5 * dt; // V^{1/2} = V^0 + dt/2 A^0
+  if (implicit_load && !new_velocities_.empty())
+    solve_implicit_kick(kick, loads, *implicit_load);
   for (std::size_t k = 0; k < cylinders_.size(); ++k) {
     RigidCylinder& c = cylinders_[k];
     RigidDisplacement& d = displacements[first + k];
@@ -65,10 +119,18 @@ void RigidCylinderDynamics::advance(double dt, const std::vector<CylinderForce>&
       c.angle += d.rotation;
       continue;
     }
-    // Newton-Euler: m dV/dt = F, I dOmega/dt = T.
-    c.ax = loads[k].force_x / c.mass;
-    c.ay = loads[k].force_y / c.mass;
-    c.alpha = loads[k].torque / c.moment_of_inertia;
+    if (implicit_load) {
+      // The implicit kick's velocities; A^n is the mean acceleration over the kick.
+      const auto row = static_cast<std::size_t>(free_index_[k]);
+      c.ax = (new_velocities_[row] - c.vx) / kick;
+      c.ay = (new_velocities_[row + 1] - c.vy) / kick;
+      c.alpha = (new_velocities_[row + 2] - c.omega) / kick;
+    } else {
+      // Newton-Euler: m dV/dt = F, I dOmega/dt = T.
+      c.ax = loads[k].force_x / c.mass;
+      c.ay = loads[k].force_y / c.mass;
+      c.alpha = loads[k].torque / c.moment_of_inertia;
+    }
     c.vx += kick * c.ax;
     c.vy += kick * c.ay;
     c.omega += kick * c.alpha;

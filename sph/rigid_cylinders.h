@@ -8,6 +8,16 @@
 // I = m a^2 / 2, not of the particles that happen to fill it. Centres are unwrapped in x
 // (the periodic image is taken only where particles are placed). A fixed cylinder is held
 // in place and turns at its constant omega (0: at rest), whatever its load.
+//
+// A load linear in the velocities, f = drive - R q (q = (v_x, v_y, omega) per cylinder; the
+// sub-grid lubrication of lubrication_force.h), may be passed to advance() for an implicit
+// update: backward Euler in that load,
+//   (M + dt R_ff) q_f^{n+1/2} = M q_f^{n-1/2} + dt (F_f^n + drive_f - R_fc q_c),
+// f: free cylinders, c: fixed ones (their velocity prescribed). It is L-stable: the film's
+// relaxation time m / c_n is shorter than dt at the narrowest gaps, where only its
+// quasi-steady balance can be resolved, and backward Euler gets that balance right instead
+// of letting the trapezoidal rule's factor -1 keep it ringing. The film load applied is
+// drive - R q^{n+1/2}, and A^n = (q^{n+1/2} - q^{n-1/2}) / dt keeps the prediction of V^n.
 #pragma once
 
 #include "rigid_boundary.h"
@@ -49,6 +59,13 @@ struct CylinderForce {
   double force_x = 0, force_y = 0, torque = 0;
 };
 
+/// A load linear in the cylinders' velocities, f = drive - resistance q, q = (v_x, v_y,
+/// omega) per cylinder (3N entries), integrated implicitly by RigidCylinderDynamics::advance.
+struct LinearResistance {
+  std::vector<double> resistance; // R (3N x 3N, row-major) [N s/m^2, N s/m, N s]; R = R^T >= 0
+  std::vector<double> drive;      // (3N) [N/m, N m/m]
+};
+
 class RigidCylinderDynamics {
 public:
   RigidCylinderDynamics(std::vector<RigidCylinder> cylinders, double periodic_length);
@@ -62,8 +79,11 @@ public:
   void motions_at_step(std::vector<RigidMotion>& motions, std::size_t first) const;
   /// Kick and drift by dt under the loads at t_n; returns each body's displacement
   /// (appended after `first` entries), matching what the fluid solver moves.
+  /// `implicit_load` (optional): a linear load treated implicitly (see above), not included
+  /// in `loads`.
   void advance(double dt, const std::vector<CylinderForce>& loads,
-               std::vector<RigidDisplacement>& displacements, std::size_t first);
+               std::vector<RigidDisplacement>& displacements, std::size_t first,
+               const LinearResistance* implicit_load = nullptr);
   /// Whether the first (half-step) kick is still to come.
   bool started() const { return started_; }
   void set_started(bool started) { started_ = started; }
@@ -72,8 +92,17 @@ public:
   void set_last_time_step(double dt) { last_dt_ = dt; }
 
 private:
+  /// New velocities of the free cylinders under the implicit load (into workspace).
+  void solve_implicit_kick(double kick, const std::vector<CylinderForce>& loads,
+                           const LinearResistance& implicit_load);
+
   std::vector<RigidCylinder> cylinders_;
   double length_;
+  // Workspace of the implicit kick, sized once (no allocation per step; plain vectors, see
+  // lubrication_force.h on Eigen across the library's interface).
+  std::vector<long> free_index_;       // first unknown of each free cylinder, -1: fixed
+  std::vector<double> system_;         // M + dt R_ff, column-major
+  std::vector<double> new_velocities_; // right-hand side, then q_f^{n+1/2}
   bool started_ = false;
   double last_dt_ = 0;
 };

@@ -45,7 +45,7 @@ void ChainObserver::open(const std::string& directory) {
   cylinders_csv_ << std::setprecision(10);
   chain_csv_ << std::setprecision(10);
   cylinders_csv_ << "t,strain,cylinder,x,y,vx,vy,omega,angle,Fx_hydro,Fy_hydro,T_hydro,"
-                    "Fx_magnetic,Fy_magnetic,Fx_contact,Fy_contact\n";
+                    "Fx_magnetic,Fy_magnetic,Fx_contact,Fy_contact,Fx_film,Fy_film,T_film\n";
   chain_csv_ << "t,strain,tilt_deg,P1_dx,P1_dy,min_gap,magnetic_solves\n";
 }
 
@@ -75,7 +75,8 @@ void ChainObserver::record(double time, double strain,
                    << c.angle << ',' << l.hydrodynamic.force_x << ',' << l.hydrodynamic.force_y
                    << ',' << l.hydrodynamic.torque << ',' << l.magnetic.force_x << ','
                    << l.magnetic.force_y << ',' << l.contact.force_x << ',' << l.contact.force_y
-                   << '\n';
+                   << ',' << l.lubrication.force_x << ',' << l.lubrication.force_y << ','
+                   << l.lubrication.torque << '\n';
   }
   chain_csv_ << time << ',' << strain << ',' << shape.tilt_deg << ',' << shape.bottom_deflection_x
              << ',' << shape.bottom_deflection_y << ',' << min_gap << ',' << magnetic_solves

@@ -59,6 +59,12 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   flow.contact.range = scene.contact.range_in_spacings * flow.spacing;
   flow.contact.force_scale = scene.contact_force_scale();
   flow.contact.walls = scene.contact.walls;
+  if (scene.particles.count() > 0 && !scene.particles.fixed) {
+    flow.lubrication.viscosity = scene.fluid.viscosity;
+    flow.lubrication.cutoff_gap = scene.lubrication.cutoff_in_spacings * flow.spacing;
+    flow.lubrication.minimum_gap = scene.lubrication.minimum_gap_in_spacings * flow.spacing;
+    flow.lubrication.walls = scene.lubrication.walls;
+  }
 
   flow.walls = WallKinematics::from_scene(scene);
   if (scene.flow.initial_velocity == InitialVelocity::linear_shear) {

@@ -4,6 +4,7 @@
 #include "scene.h"
 #include "sph/channel_lattice.h"
 #include "sph/contact_force.h"
+#include "sph/lubrication_force.h"
 #include "sph/rigid_cylinders.h"
 #include "sph/wcsph_solver.h"
 #include "wall_kinematics.h"
@@ -25,6 +26,7 @@ struct ChannelFlow {
   std::size_t bodies = 2;              // walls (+ cylinders)
   sph::RigidCylinderDynamics cylinders{{}, 1.0}; // bodies 2, 3, ...: Newton-Euler
   sph::ContactModel contact;                     // repulsion between cylinders and walls
+  sph::LubricationModel lubrication;             // sub-grid film between cylinders and walls
   double contact_time_step = 0;                  // dt limit of the contact stiffness [s] (0: none)
 
   /// Rigid motions of the walls at time t (bodies 0 and 1).

@@ -199,6 +199,12 @@ Scene parse_scene(ParameterHandler& prm) {
   scene.contact.walls = prm.get_bool("walls");
   prm.leave_subsection();
 
+  prm.enter_subsection("Lubrication");
+  const auto lubrication_cutoff = spacings_or_length(prm, "Lubrication", "cutoff");
+  const auto lubrication_minimum = spacings_or_length(prm, "Lubrication", "minimum gap");
+  scene.lubrication.walls = prm.get_bool("walls");
+  prm.leave_subsection();
+
   prm.enter_subsection("Magnetics");
   const std::string solver = prm.get("solver");
   scene.magnetics.solver = solver == "fe"    ? MagneticSolverKind::fe
@@ -300,6 +306,12 @@ Scene parse_scene(ParameterHandler& prm) {
         (scene.flow.shear_rate_amplitude * scene.domain.height * scene.domain.height);
   scene.contact.range_in_spacings =
       contact_range.second ? contact_range.first : contact_range.first / scene.particle_spacing();
+  scene.lubrication.cutoff_in_spacings = lubrication_cutoff.second
+                                             ? lubrication_cutoff.first
+                                             : lubrication_cutoff.first / scene.particle_spacing();
+  scene.lubrication.minimum_gap_in_spacings =
+      lubrication_minimum.second ? lubrication_minimum.first
+                                 : lubrication_minimum.first / scene.particle_spacing();
   // A generated vertical chain (the paper's initial state): gaps of chain gap x dp.
   if (chain_cylinders != std::floor(chain_cylinders) || chain_cylinders < 0)
     throw InputError("Particles/chain cylinders must be a whole number >= 0");
@@ -503,6 +515,21 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "Also repel cylinders from the channel walls");
   prm.leave_subsection();
 
+  prm.enter_subsection("Lubrication");
+  prm.declare_entry("cutoff", "0", Anything(),
+                    "Cut-off gap h_c of the sub-grid lubrication film (sph/lubrication_force.h): "
+                    "below h_c the Reynolds film resistance c(h) - c(h_c) is added between "
+                    "cylinders (squeeze, sliding, rolling), a gap the SPH cannot resolve since "
+                    "no fluid particle fits in it. A plain number is in particle spacings dp "
+                    "(1: the film starts where the gap holds less than one particle), or a "
+                    "length; 0 switches the film off");
+  prm.declare_entry("minimum gap", "0.01", Anything(),
+                    "Gap h_min below which the film coefficients stop growing (surface "
+                    "roughness): a plain number in particle spacings dp, or a length");
+  prm.declare_entry("walls", "true", dealii::Patterns::Bool(),
+                    "Also a film between cylinders and the channel walls");
+  prm.leave_subsection();
+
   prm.enter_subsection("Magnetics");
   prm.declare_entry(
       "solver", "none", Selection("fe|sph|none"),
@@ -664,6 +691,13 @@ void validate_scene(const Scene& scene) {
           "its torque makes it)");
   require(scene.contact.range_in_spacings > 0, "Contact/range must be > 0 particle spacings");
   require(scene.contact.strength >= 0, "Contact/strength must be >= 0");
+  require(scene.lubrication.cutoff_in_spacings >= 0,
+          "Lubrication/cutoff must be >= 0 particle spacings (0: no film)");
+  require(scene.lubrication.minimum_gap_in_spacings > 0,
+          "Lubrication/minimum gap must be > 0 particle spacings");
+  require(scene.lubrication.cutoff_in_spacings == 0 ||
+              scene.lubrication.minimum_gap_in_spacings < scene.lubrication.cutoff_in_spacings,
+          "Lubrication/minimum gap must be below Lubrication/cutoff");
 
   const auto& m = scene.magnetics;
   require(m.resolve_distance > 0, "Magnetics/re-solve distance must be > 0 (fraction of a)");

@@ -70,6 +70,13 @@ struct ContactSettings {
   bool walls = true;              // also between cylinders and the walls
 };
 
+/// Sub-grid lubrication film in gaps the SPH does not resolve (sph/lubrication_force.h).
+struct LubricationSettings {
+  double cutoff_in_spacings = 0.0;       // h_c / dp; 0: no film force
+  double minimum_gap_in_spacings = 0.01; // h_min / dp (roughness)
+  bool walls = true;                     // also between cylinders and the walls
+};
+
 struct MagneticSettings {
   MagneticSolverKind solver = MagneticSolverKind::none;
   double applied_field = 0.0;                                   // H0 [A/m], along y
@@ -136,6 +143,7 @@ struct Scene {
   FlowSettings flow;
   ParticleSettings particles;
   ContactSettings contact;
+  LubricationSettings lubrication;
   MagneticSettings magnetics;
   FESettings fe; // Magnetics/FE
   SPHSettings sph;

@@ -143,6 +143,10 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
           << scene.magnetics.resolve_distance << " a)";
     log << "\n  contact: range " << flow.contact.range << " m, F_c = " << flow.contact.force_scale
         << " N/m, dt limit " << flow.contact_time_step << " s\n";
+    if (flow.lubrication.active())
+      log << "  lubrication film below gap " << flow.lubrication.cutoff_gap << " m (h_min "
+          << flow.lubrication.minimum_gap << " m" << (flow.lubrication.walls ? ", walls too" : "")
+          << "), implicit in the body update\n";
   }
 
   std::unique_ptr<ParticleSnapshotWriter> snapshots;
@@ -201,6 +205,12 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   std::vector<sph::CylinderForce> total_loads(cylinder_count);
   sph::ContactSummary contact_summary;
   contact_summary.min_pair_gap = contact_summary.min_wall_gap = INFINITY;
+  // Sub-grid lubrication: the gaps below h_c and their linear load, applied implicitly.
+  std::vector<sph::LubricatedGap> lubricated_gaps;
+  sph::LinearResistance film_load;
+  std::vector<double> body_velocities(3 * cylinder_count, 0.0);
+  std::array<double, 2> film_wall_force{{0.0, 0.0}}; // x force of the films on the walls [N/m]
+  long film_steps = 0;                               // steps with at least one film
   double smallest_gap = INFINITY;
   const std::string magnetic_stage = "magnetic field (" + magnetic.solver_name() + ")";
   // Mean hydrodynamic loads (RunOptions::load_average_from): over the window and its late half.
@@ -312,6 +322,23 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       }
       contact_summary = sph::contact_forces(centres, scene.particles.radius, scene.domain.length,
                                             scene.domain.height, flow.contact, contact);
+      sph::find_lubricated_gaps(centres, scene.particles.radius, scene.domain.length,
+                                scene.domain.height, flow.lubrication, lubricated_gaps);
+      film_wall_force = {{0.0, 0.0}};
+      if (!lubricated_gaps.empty()) {
+        ++film_steps;
+        const double bottom_wall_velocity = motions[0].velocity_x;
+        const double top_wall_velocity = motions[1].velocity_x;
+        sph::assemble_lubrication(lubricated_gaps, cylinder_count, bottom_wall_velocity,
+                                  top_wall_velocity, film_load.resistance, film_load.drive);
+        for (std::size_t k = 0; k < cylinder_count; ++k) {
+          body_velocities[3 * k] = motions[2 + k].velocity_x;
+          body_velocities[3 * k + 1] = motions[2 + k].velocity_y;
+          body_velocities[3 * k + 2] = motions[2 + k].angular_velocity;
+        }
+        film_wall_force = sph::wall_lubrication_forces(lubricated_gaps, body_velocities,
+                                                       bottom_wall_velocity, top_wall_velocity);
+      }
       smallest_gap =
           std::min({smallest_gap, contact_summary.min_pair_gap, contact_summary.min_wall_gap});
       for (std::size_t k = 0; k < cylinder_count; ++k) {
@@ -332,6 +359,19 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
                                                          (*magnetic_loads)[k].torque_z}
                                     : sph::CylinderForce{};
         l.contact = {contact[k][0], contact[k][1], 0.0};
+        if (lubricated_gaps.empty()) {
+          l.lubrication = {};
+        } else {
+          // The film at t_n (reported; advance() applies it at q^{n+1/2}).
+          double film[3];
+          for (std::size_t r = 0; r < 3; ++r) {
+            film[r] = film_load.drive[3 * k + r];
+            for (std::size_t c = 0; c < 3 * cylinder_count; ++c)
+              film[r] -=
+                  film_load.resistance[(3 * k + r) * 3 * cylinder_count + c] * body_velocities[c];
+          }
+          l.lubrication = {film[0], film[1], film[2]};
+        }
         const double mass = cylinders[k].mass;
         {
           // Stiffness of the explicit body update (BodyLoad::viscous_coupling), plus that of
@@ -401,6 +441,9 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       // Observers at t_n (the state the rates were evaluated at).
       double sigma_bottom, sigma_top;
       wall_shear_stress(solver.body_loads(), scene.domain.length, sigma_bottom, sigma_top);
+      // The films' reaction on the walls (sigma = F_bottom,x / L = -F_top,x / L).
+      sigma_bottom += film_wall_force[0] / scene.domain.length;
+      sigma_top -= film_wall_force[1] / scene.domain.length;
       bin_time += t;
       bin_bottom += sigma_bottom;
       bin_top += sigma_top;
@@ -447,7 +490,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       dealii::TimerOutput::Scope scope(timer, "SPH fluid: advance");
       flow.wall_displacements(t, dt, displacements);
       if (cylinder_count > 0)
-        flow.cylinders.advance(dt, total_loads, displacements, 2);
+        flow.cylinders.advance(dt, total_loads, displacements, 2,
+                               lubricated_gaps.empty() ? nullptr : &film_load);
       problem = solver.advance(dt, displacements, motions);
     }
     if (!problem.ok) {
@@ -543,7 +587,10 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     cylinders.set("smallest_gap", smallest_gap)
         .set("smallest_gap_over_dp", smallest_gap / flow.spacing);
     cylinders.set("contact_range", flow.contact.range)
-        .set("contact_force_scale", flow.contact.force_scale);
+        .set("contact_force_scale", flow.contact.force_scale)
+        .set("lubrication_cutoff", flow.lubrication.cutoff_gap)
+        .set("lubrication_minimum_gap", flow.lubrication.minimum_gap)
+        .set("lubrication_steps", film_steps);
     cylinders.set("rotational_coupling_initial", result.rotational_coupling_initial)
         .set("rotational_coupling_max", result.rotational_coupling_max)
         .set("translational_coupling_max", result.translational_coupling_max);

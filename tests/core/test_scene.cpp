@@ -115,6 +115,13 @@ TEST(Scene, BadInputNamesTheParameter) {
   EXPECT_NE(error_of("", {"Particles/centers=0.005,0.0005"}).find("wall"), std::string::npos);
   EXPECT_NE(error_of("", {"Particles/centers=0.02,0.0125"}).find("outside"), std::string::npos);
   EXPECT_NE(error_of("", {"Domain/height=3 Pa"}).find("Domain/height"), std::string::npos);
+  EXPECT_NE(error_of("", {"Lubrication/cutoff=-1"}).find("Lubrication/cutoff"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"Lubrication/cutoff=0.5", "Lubrication/minimum gap=0.5"})
+                .find("Lubrication/minimum gap"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"Lubrication/cutoff=2 Pa"}).find("Lubrication/cutoff"),
+            std::string::npos);
   // Every message is one line.
   EXPECT_EQ(error_of("subsection Fluid\n set viscosty = 1\nend\n").find('\n'), std::string::npos);
 }

@@ -175,30 +175,51 @@ int run_table1(const StudyOptions& options) {
 // sigma*, tilt and gap.
 int run_table1_sensitivity(const StudyOptions& options) {
   struct Variant {
-    std::string parameter, value;
+    std::string label, parameter, value;
   };
-  const std::vector<Variant> variants = {{"baseline", ""},
-                                         {"Contact/range", "0.0333333 mm"},
-                                         {"Contact/range", "0.133333 mm"},
-                                         {"Contact/strength", "300"},
-                                         {"SPH/transport pressure", "0.3"},
-                                         {"SPH/transport pressure", "3"},
-                                         {"Magnetics/re-solve distance", "0.003"},
-                                         {"Magnetics/re-solve distance", "0.03"}};
+  const std::vector<Variant> variants = {
+      {"baseline", "baseline", ""},
+      {"contact_range_half", "Contact/range", "0.0333333 mm"},
+      {"contact_range_double", "Contact/range", "0.133333 mm"},
+      {"contact_strength_300", "Contact/strength", "300"},
+      {"transport_0.3", "SPH/transport pressure", "0.3"},
+      {"transport_3", "SPH/transport pressure", "3"},
+      {"resolve_0.003", "Magnetics/re-solve distance", "0.003"},
+      {"resolve_0.03", "Magnetics/re-solve distance", "0.03"},
+      {"film_0.5", "Lubrication/cutoff", "0.5"},
+      {"film_1", "Lubrication/cutoff", "1"},
+      {"film_2", "Lubrication/cutoff", "2"}};
   const std::vector<double> masons =
       options.quick ? std::vector<double>{0.016} : std::vector<double>{0.016, 0.16};
   struct Run {
     double mason;
     Variant variant;
+    std::string label() const { return variant.label + "_mn" + ResultsTable::number(mason); }
   };
   std::vector<Run> runs;
   for (double mason : masons)
     for (const auto& v : variants)
       runs.push_back({mason, v});
+  if (!options.only.empty()) {
+    std::vector<Run> selected;
+    for (const auto& label : options.only) {
+      const auto found = std::find_if(runs.begin(), runs.end(),
+                                      [&](const Run& r) { return r.label() == label; });
+      if (found == runs.end()) {
+        std::string known;
+        for (const auto& r : runs)
+          known += " " + r.label();
+        throw InputError("--only: no case '" + label + "' in this variant (cases:" + known + ")");
+      }
+      selected.push_back(*found);
+    }
+    runs = selected;
+  }
   ResultsTable table("table1-sensitivity",
                      {"mason", "parameter", "value", "sigma_star", "reference", "error_percent",
                       "tilt_deg", "smallest_gap_over_dp", "magnetic_solves", "wall_time_s",
                       "quick"});
+  table.keep_other_cases({"mason", "parameter", "value"});
   std::vector<std::vector<std::string>> rows(runs.size());
   std::vector<bool> done(runs.size(), false);
   int failures = 0;
@@ -208,8 +229,11 @@ int run_table1_sensitivity(const StudyOptions& options) {
       "cases/table1_chain8.prm at a/dp = 6 with FE magnetics, one parameter changed per row "
       "(baseline: Contact/range = a/18.75 = 0.0667 mm, Contact/strength = 100, "
       "SPH/transport pressure = 1 (p_t = rho c_flow^2, c_flow the speed of sound without "
-      "the magnetic loads), Magnetics/re-solve distance = 0.01 a). sigma* over the last 0.5 "
-      "of gdot t = 3 (or earlier if steady).";
+      "the magnetic loads), Magnetics/re-solve distance = 0.01 a, Lubrication/cutoff = 0: "
+      "no sub-grid film, pinned so that the rows measured before the film existed stay "
+      "reproducible; the film rows switch it on with h_c in particle spacings). sigma* over "
+      "the last 0.5 of gdot t = 3 (or earlier if steady). --only LABEL_mnMASON,... (e.g. "
+      "film_1_mn0.016) reruns some rows and keeps the others.";
   auto write = [&](ResultsTable& t) {
     t.write(options.results_directory, "Table 1 chain: sensitivity to model parameters", command,
             notes);
@@ -222,7 +246,8 @@ int run_table1_sensitivity(const StudyOptions& options) {
             "Magnetics/solver=fe",
             "Magnetics/Mason number=" + ResultsTable::number(run.mason),
             "SPH/particles per radius=6",
-            "Output/directory=build/verification/table1-sensitivity/run" + std::to_string(k)};
+            "Lubrication/cutoff=0",
+            "Output/directory=build/verification/table1-sensitivity/" + run.label()};
         if (run.variant.parameter != "baseline")
           overrides.push_back(run.variant.parameter + "=" + run.variant.value);
         const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
@@ -272,8 +297,8 @@ const StudyRegistration
                  run_table1, /*selectable_cases=*/true);
 const StudyRegistration sensitivity_registration(
     "table1-sensitivity",
-    "Table 1 chain at a/dp = 6: contact range, contact strength, re-solve distance",
-    run_table1_sensitivity);
+    "Table 1 chain at a/dp = 6: contact, transport pressure, re-solve distance, film cut-off",
+    run_table1_sensitivity, /*selectable_cases=*/true);
 
 } // namespace
 } // namespace magchain::verification
