@@ -389,6 +389,27 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
           result.translational_coupling_max =
               std::max(result.translational_coupling_max, translational);
         }
+        if (!cylinders[k].fixed) {
+          // Energy budget at t_n: the power of each load on the body's motion.
+          const sph::RigidMotion& v = motions[2 + k];
+          auto power = [&v](const sph::CylinderForce& f) {
+            return f.force_x * v.velocity_x + f.force_y * v.velocity_y +
+                   f.torque * v.angular_velocity;
+          };
+          RunResult::BodyWork& w = result.body_work;
+          w.hydrodynamic += dt * power(l.hydrodynamic);
+          w.magnetic += dt * power(l.magnetic);
+          w.contact += dt * power(l.contact);
+          w.film += dt * power(l.lubrication);
+          const double kinetic =
+              0.5 * mass * (v.velocity_x * v.velocity_x + v.velocity_y * v.velocity_y) +
+              0.5 * cylinders[k].moment_of_inertia * v.angular_velocity * v.angular_velocity;
+          if (k == 0)
+            w.kinetic_final = 0;
+          w.kinetic_final += kinetic;
+          if (step == first_step_of_run)
+            w.kinetic_initial += kinetic;
+        }
         total_loads[k] = {l.hydrodynamic.force_x + l.magnetic.force_x + l.contact.force_x +
                               mass * solver.fluid().body_force_x,
                           l.hydrodynamic.force_y + l.magnetic.force_y + l.contact.force_y +
@@ -591,6 +612,14 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         .set("lubrication_cutoff", flow.lubrication.cutoff_gap)
         .set("lubrication_minimum_gap", flow.lubrication.minimum_gap)
         .set("lubrication_steps", film_steps);
+    JsonObject work;
+    work.set("hydrodynamic", result.body_work.hydrodynamic)
+        .set("magnetic", result.body_work.magnetic)
+        .set("contact", result.body_work.contact)
+        .set("film", result.body_work.film)
+        .set("kinetic_initial", result.body_work.kinetic_initial)
+        .set("kinetic_final", result.body_work.kinetic_final);
+    cylinders.set("work", work);
     cylinders.set("rotational_coupling_initial", result.rotational_coupling_initial)
         .set("rotational_coupling_max", result.rotational_coupling_max)
         .set("translational_coupling_max", result.translational_coupling_max);

@@ -47,6 +47,13 @@ struct RunResult {
   // the last half of that window (their difference shows whether the load has settled).
   std::vector<sph::CylinderForce> hydrodynamic_mean, hydrodynamic_mean_late;
   long hydrodynamic_mean_steps = 0;
+  // Energy budget of the free cylinders over this run (not carried over a --resume): the
+  // work sum_n dt (F^n . V^n + T^n Omega^n) of each load [J/m], and the kinetic energy at the
+  // first and the last step; the works add up to its change (to the time discretisation).
+  struct BodyWork {
+    double hydrodynamic = 0, magnetic = 0, contact = 0, film = 0;
+    double kinetic_initial = 0, kinetic_final = 0;
+  } body_work;
   long magnetic_solves = 0;    // field solves (the rest of the steps held the forces)
   double magnetic_time_s = 0;  // wall time in the magnetic solver
   std::string magnetic_method; // e.g. fe-volume, sph-ring
