@@ -187,8 +187,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
       {"resolve_0.003", "Magnetics/re-solve distance", "0.003"},
       {"resolve_0.03", "Magnetics/re-solve distance", "0.03"},
       {"film_0.5", "Lubrication/cutoff", "0.5"},
-      {"film_1", "Lubrication/cutoff", "1"},
-      {"film_2", "Lubrication/cutoff", "2"}};
+      {"film_2", "Lubrication/cutoff", "2"}}; // cut-off 1: table1's default quick row
   const std::vector<double> masons =
       options.quick ? std::vector<double>{0.016} : std::vector<double>{0.016, 0.16};
   struct Run {
@@ -233,7 +232,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
       "no sub-grid film, pinned so that the rows measured before the film existed stay "
       "reproducible; the film rows switch it on with h_c in particle spacings). sigma* over "
       "the last 0.5 of gdot t = 3 (or earlier if steady). --only LABEL_mnMASON,... (e.g. "
-      "film_1_mn0.016) reruns some rows and keeps the others.";
+      "film_2_mn0.016) reruns some rows and keeps the others.";
   auto write = [&](ResultsTable& t) {
     t.write(options.results_directory, "Table 1 chain: sensitivity to model parameters", command,
             notes);
