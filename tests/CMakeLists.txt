@@ -19,7 +19,8 @@ endfunction()
 magchain_test_executable(test_sph sph magchain_sph)
 magchain_test_executable(test_core core magchain_core magchain_reference)
 magchain_test_executable(test_fem fem magchain_core magchain_reference)
-magchain_test_executable(test_reference reference magchain_reference magchain_stokes_reference)
+magchain_test_executable(test_reference reference magchain_reference magchain_stokes_reference
+                         magchain_sph)
 magchain_test_executable(test_sph_magnetics sph_magnetics magchain_core magchain_reference)
 # The results-table merging rules of the verification drivers.
 target_sources(test_reference PRIVATE ${CMAKE_SOURCE_DIR}/verification/results_table.cpp)

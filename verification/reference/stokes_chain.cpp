@@ -199,4 +199,59 @@ StokesChainResult solve_channel_chain(const ChainChannel& channel,
   return result;
 }
 
+ChannelResistance solve_channel_resistance(const ChainChannel& channel,
+                                           const StokesChainOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  ChannelResistance result;
+  Triangulation<2> fluid;
+  const fem::FittedMesh mesh = make_fluid_mesh(channel, options, fluid);
+  result.mesh_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.coarse_cells = fluid.n_cells(0);
+  result.cells = fluid.n_active_cells();
+
+  const std::size_t n = channel.centers.size(), m = 3 * n + 2;
+  std::vector<RigidBoundary> boundaries;
+  for (std::size_t i = 0; i < n; ++i)
+    boundaries.push_back({static_cast<types::boundary_id>(cylinder_id_base + i),
+                          Point<2>(mesh.centers[i][0], mesh.centers[i][1])});
+  boundaries.push_back({bottom_id, Point<2>()});
+  boundaries.push_back({top_id, Point<2>()});
+  StokesSolver solver(fluid, boundaries, channel.viscosity, options.stokes,
+                      std::make_pair(left_id, right_id));
+
+  std::vector<BoundaryMotion> motions(m, BoundaryMotion{std::vector<RigidMotion>(n + 2), 0});
+  for (std::size_t j = 0; j < n; ++j) {
+    motions[3 * j].rigid[j].u_x = 1;
+    motions[3 * j + 1].rigid[j].u_y = 1;
+    motions[3 * j + 2].rigid[j].omega = 1;
+  }
+  motions[3 * n].rigid[n].u_x = 1;
+  motions[3 * n + 1].rigid[n + 1].u_x = 1;
+  const auto solutions = solver.solve(motions);
+  result.dofs = solver.n_dofs();
+  result.solver_residual = solver.relative_residual();
+
+  result.volume.assign(m, std::vector<double>(m, 0.0));
+  result.boundary = result.volume;
+  for (std::size_t k = 0; k < m; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const StokesLoad load = solver.load(solutions[k], i);
+      const StokesIntegral* parts[3] = {&load.force_x, &load.force_y, &load.torque};
+      for (std::size_t c = 0; c < 3; ++c) {
+        result.volume[3 * i + c][k] = -parts[c]->volume;
+        result.boundary[3 * i + c][k] = -parts[c]->boundary;
+      }
+    }
+    for (std::size_t w = 0; w < 2; ++w) {
+      const StokesIntegral wall = solver.load(solutions[k], n + w).force_x;
+      result.volume[3 * n + w][k] = -wall.volume;
+      result.boundary[3 * n + w][k] = -wall.boundary;
+    }
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
 } // namespace magchain::reference

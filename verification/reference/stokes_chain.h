@@ -74,4 +74,23 @@ struct StokesChainResult {
 StokesChainResult solve_channel_chain(const ChainChannel& channel,
                                       const StokesChainOptions& options);
 
+/// The generalized Stokes resistance of the cylinders of `channel` (centres held where given;
+/// prescribed_rotation_rates unused) in the periodic channel, no imposed pressure drop, on
+/// the mesh of solve_channel_chain: 3N + 2 unit motions on one factorisation, motion
+/// k = 3 j + c moving cylinder j at v_x = 1 m/s (c = 0), v_y = 1 m/s (c = 1) or Omega = 1 1/s
+/// (c = 2), k = 3N the bottom wall at u_x = 1 m/s, k = 3N + 1 the top wall, everything else
+/// at rest. With generalized velocities q (that order) and loads f = (F_x, F_y, T of each
+/// cylinder [N/m, N m/m], then the x force of the fluid on the bottom and the top wall), the
+/// Stokes loads are f = -R q, R[l][k] = -(load l of motion k). R is symmetric (reciprocal
+/// theorem): in the volume (reaction) form to round-off (it is the discrete energy form of
+/// the unit motions), in the boundary form to its discretisation error.
+struct ChannelResistance {
+  std::vector<std::vector<double>> volume, boundary; // R, (3N + 2) x (3N + 2), both forms
+  unsigned int coarse_cells = 0, cells = 0, dofs = 0;
+  double solver_residual = 0;
+  double mesh_time_s = 0, wall_time_s = 0;
+};
+ChannelResistance solve_channel_resistance(const ChainChannel& channel,
+                                           const StokesChainOptions& options);
+
 } // namespace magchain::reference
