@@ -26,8 +26,11 @@ RigidCylinderDynamics::RigidCylinderDynamics(std::vector<RigidCylinder> cylinder
   for (const auto& c : cylinders_) {
     if (!c.fixed && !(c.mass > 0 && c.moment_of_inertia > 0))
       throw std::invalid_argument("RigidCylinderDynamics: a free cylinder needs mass > 0");
-    free_index_.push_back(c.fixed ? -1 : unknowns);
-    unknowns += c.fixed ? 0 : 3;
+    for (int r = 0; r < 3; ++r) {
+      const bool prescribed = c.fixed || (c.hold_centre && r < 2);
+      free_index_.push_back(prescribed ? -1 : unknowns);
+      unknowns += prescribed ? 0 : 1;
+    }
   }
   system_.resize(static_cast<std::size_t>(unknowns * unknowns));
   new_velocities_.resize(static_cast<std::size_t>(unknowns));
@@ -45,28 +48,26 @@ void RigidCylinderDynamics::solve_implicit_kick(double kick,
   Eigen::Map<Eigen::VectorXd> velocities(new_velocities_.data(), unknowns);
   // (M + kick R_ff) q_f^new = M q_f^old + kick (F_f + drive_f - R_fc q_c)
   for (std::size_t i = 0; i < cylinders_.size(); ++i) {
-    const long row = free_index_[i];
-    if (row < 0)
-      continue;
     const RigidCylinder& ci = cylinders_[i];
     const double inertia[3] = {ci.mass, ci.mass, ci.moment_of_inertia};
     const double velocity[3] = {ci.vx, ci.vy, ci.omega};
     const double load[3] = {loads[i].force_x, loads[i].force_y, loads[i].torque};
     for (int r = 0; r < 3; ++r) {
       const std::size_t global_row = 3 * i + r;
+      const long row = free_index_[global_row];
+      if (row < 0)
+        continue;
       const double* resistance_row = &implicit_load.resistance[global_row * all];
       double rhs = inertia[r] * velocity[r] + kick * (load[r] + implicit_load.drive[global_row]);
-      for (std::size_t j = 0; j < cylinders_.size(); ++j) {
-        const long column = free_index_[j];
-        for (int c = 0; c < 3; ++c) {
-          const double coupling = kick * resistance_row[3 * j + c];
-          if (column >= 0)
-            system(row + r, column + c) = coupling + (i == j && r == c ? inertia[r] : 0.0);
-          else if (c == 2) // a fixed cylinder: at rest, turning at its prescribed rate
-            rhs -= coupling * cylinders_[j].omega;
-        }
+      for (std::size_t global_column = 0; global_column < all; ++global_column) {
+        const long column = free_index_[global_column];
+        const double coupling = kick * resistance_row[global_column];
+        if (column >= 0)
+          system(row, column) = coupling + (global_column == global_row ? inertia[r] : 0.0);
+        else if (global_column % 3 == 2) // prescribed: at rest, or turning at its fixed rate
+          rhs -= coupling * cylinders_[global_column / 3].omega;
       }
-      velocities(row + r) = rhs;
+      velocities(row) = rhs;
     }
   }
   // M + kick R_ff is symmetric positive definite: Cholesky in place, no allocation.
@@ -121,16 +122,21 @@ void RigidCylinderDynamics::advance(double dt, const std::vector<CylinderForce>&
     }
     if (implicit_load) {
       // The implicit kick's velocities; A^n is the mean acceleration over the kick.
-      const auto row = static_cast<std::size_t>(free_index_[k]);
-      c.ax = (new_velocities_[row] - c.vx) / kick;
-      c.ay = (new_velocities_[row + 1] - c.vy) / kick;
-      c.alpha = (new_velocities_[row + 2] - c.omega) / kick;
+      auto acceleration = [&](int r, double old_velocity) {
+        const long row = free_index_[3 * k + r];
+        return row < 0 ? 0.0 : (new_velocities_[row] - old_velocity) / kick;
+      };
+      c.ax = acceleration(0, c.vx);
+      c.ay = acceleration(1, c.vy);
+      c.alpha = acceleration(2, c.omega);
     } else {
       // Newton-Euler: m dV/dt = F, I dOmega/dt = T.
       c.ax = loads[k].force_x / c.mass;
       c.ay = loads[k].force_y / c.mass;
       c.alpha = loads[k].torque / c.moment_of_inertia;
     }
+    if (c.hold_centre) // the centre held at rest; the rotation as its torque makes it
+      c.ax = c.ay = c.vx = c.vy = 0;
     c.vx += kick * c.ax;
     c.vy += kick * c.ay;
     c.omega += kick * c.alpha;

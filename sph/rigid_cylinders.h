@@ -7,17 +7,19 @@
 // Mass and moment of inertia are those of the exact circle, m = rho_s pi a^2 and
 // I = m a^2 / 2, not of the particles that happen to fill it. Centres are unwrapped in x
 // (the periodic image is taken only where particles are placed). A fixed cylinder is held
-// in place and turns at its constant omega (0: at rest), whatever its load.
+// in place and turns at its constant omega (0: at rest), whatever its load; a cylinder
+// with a held centre does not translate and turns as its torque makes it (the torque-free
+// flow of the Stokes references, verification/reference/stokes_chain.h).
 //
 // A load linear in the velocities, f = drive - R q (q = (v_x, v_y, omega) per cylinder; the
 // sub-grid lubrication of lubrication_force.h), may be passed to advance() for an implicit
 // update: backward Euler in that load,
 //   (M + dt R_ff) q_f^{n+1/2} = M q_f^{n-1/2} + dt (F_f^n + drive_f - R_fc q_c),
-// f: free cylinders, c: fixed ones (their velocity prescribed). It is L-stable: the film's
-// relaxation time m / c_n is shorter than dt at the narrowest gaps, where only its
-// quasi-steady balance can be resolved, and backward Euler gets that balance right instead
-// of letting the trapezoidal rule's factor -1 keep it ringing. The film load applied is
-// drive - R q^{n+1/2}, and A^n = (q^{n+1/2} - q^{n-1/2}) / dt keeps the prediction of V^n.
+// f: the free velocity components, c: the prescribed ones (fixed cylinders, held centres). It is
+// L-stable: the film's relaxation time m / c_n is shorter than dt at the narrowest gaps, where only
+// its quasi-steady balance can be resolved, and backward Euler gets that balance right instead of
+// letting the trapezoidal rule's factor -1 keep it ringing. The film load applied is drive - R
+// q^{n+1/2}, and A^n = (q^{n+1/2} - q^{n-1/2}) / dt keeps the prediction of V^n.
 #pragma once
 
 #include "rigid_boundary.h"
@@ -31,6 +33,7 @@ struct RigidCylinder {
   double mass = 0;              // rho_s pi a^2 [kg/m]
   double moment_of_inertia = 0; // m a^2 / 2 [kg m]
   bool fixed = false;           // held in place (fixed obstacle), turning at its omega
+  bool hold_centre = false;     // centre held at rest, rotation free (torque-free)
   double x = 0, y = 0;          // centre X^n, x unwrapped [m]
   double angle = 0;             // theta^n [rad]
   double vx = 0, vy = 0;        // V^{n-1/2} [m/s]
@@ -100,7 +103,7 @@ private:
   double length_;
   // Workspace of the implicit kick, sized once (no allocation per step; plain vectors, see
   // lubrication_force.h on Eigen across the library's interface).
-  std::vector<long> free_index_;       // first unknown of each free cylinder, -1: fixed
+  std::vector<long> free_index_;       // unknown of each velocity component, -1: prescribed
   std::vector<double> system_;         // M + dt R_ff, column-major
   std::vector<double> new_velocities_; // right-hand side, then q_f^{n+1/2}
   bool started_ = false;

@@ -186,6 +186,7 @@ Scene parse_scene(ParameterHandler& prm) {
   const auto chain_gap = spacings_or_length(prm, "Particles", "chain gap");
   const std::string chain_centre = prm.get("chain centre");
   scene.particles.fixed = prm.get_bool("fixed");
+  scene.particles.hold_centres = prm.get_bool("hold centres");
   scene.particles.angular_velocity =
       quantity(prm, "Particles", "angular velocity", Dimension::angular_frequency);
   if (scene.particles.susceptibility.size() == 1 && scene.particles.count() > 1)
@@ -498,6 +499,10 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "Cylinder density rho_s [kg/m^3]; 0 = neutrally buoyant (the fluid's)");
   prm.declare_entry("fixed", "false", dealii::Patterns::Bool(),
                     "Hold the cylinders at rest (fixed obstacles) instead of Newton-Euler");
+  prm.declare_entry("hold centres", "false", dealii::Patterns::Bool(),
+                    "Hold the cylinders' centres at rest and let them turn as their torques "
+                    "make them: the torque-free flow of the Stokes references (verify "
+                    "stokes-chain)");
   prm.declare_entry("angular velocity", "0", Anything(),
                     "Fixed cylinders only: turn them at this constant rate [rad/s], "
                     "counter-clockwise > 0 (e.g. to measure the rotational resistance)");
@@ -686,6 +691,8 @@ void validate_scene(const Scene& scene) {
 
   require(p.density >= 0, "Particles/density must be >= 0 kg/m^3 (0 = neutrally buoyant)");
   require(std::isfinite(p.angular_velocity), "Particles/angular velocity must be finite");
+  require(!(p.fixed && p.hold_centres),
+          "Particles/hold centres: the cylinders are already fixed (Particles/fixed = true)");
   require(p.angular_velocity == 0 || p.fixed,
           "Particles/angular velocity needs Particles/fixed = true (a free cylinder turns as "
           "its torque makes it)");

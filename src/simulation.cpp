@@ -135,7 +135,10 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   }
   const std::size_t cylinder_count = flow.cylinders.size();
   if (options.print && cylinder_count > 0) {
-    log << "  cylinders: " << cylinder_count << (scene.particles.fixed ? " (fixed)" : " (free)")
+    log << "  cylinders: " << cylinder_count
+        << (scene.particles.fixed          ? " (fixed)"
+            : scene.particles.hold_centres ? " (centres held, turning freely)"
+                                           : " (free)")
         << ", rho_s = " << scene.cylinder_density()
         << " kg/m^3, magnetics: " << magnetic.solver_name();
     if (magnetic.active())

@@ -78,6 +78,26 @@ TEST(Suspension, FreeCylinderAtMidChannelSpinsWithTheShearAndDoesNotDrift) {
   EXPECT_LT(std::hypot(c.vx, c.vy), 1e-2 * wall_speed);
 }
 
+TEST(Suspension, HeldCentreStaysWhileTheCylinderTurnsFreely) {
+  // Particles/hold centres: off the centre line the flow drags a cylinder along x
+  // (u = gdot (y - H/2) = 1 mm/s at y = H/2 + 0.8 a), but a held centre stays exactly where
+  // it is while the cylinder turns as its torque makes it, with the shear (clockwise), at a
+  // rate near the free cylinder's -gdot/2 (the spin-up takes a^2/nu, a few % of the run).
+  std::string text = free_cylinder_scene(0.05, 0.5);
+  text.replace(text.find("0.005, 0.005"), 12, "0.005, 0.006");
+  const Scene scene =
+      read_scene_from_string(text + "subsection Particles\n  set hold centres = true\nend\n");
+  const RunResult r = simulate(scene, quiet());
+  ASSERT_TRUE(r.completed) << r.failure;
+  const auto& c = r.cylinders[0];
+  EXPECT_EQ(c.x, 0.005);
+  EXPECT_EQ(c.y, 0.006);
+  EXPECT_EQ(c.vx, 0.0);
+  const double rotation = -c.angle / (0.5 * 1.0 * 0.5);
+  EXPECT_GT(rotation, 0.7);
+  EXPECT_LT(rotation, 1.1);
+}
+
 TEST(Suspension, ZeroFieldIsTheNonMagneticSuspension) {
   // H0 = 0 with solver = fe builds no magnetic solver: the run is bit-identical to
   // solver = none, and no field is ever solved.
