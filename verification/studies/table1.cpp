@@ -187,7 +187,8 @@ int run_table1_sensitivity(const StudyOptions& options) {
       {"resolve_0.003", "Magnetics/re-solve distance", "0.003"},
       {"resolve_0.03", "Magnetics/re-solve distance", "0.03"},
       {"film_0.5", "Lubrication/cutoff", "0.5"},
-      {"film_2", "Lubrication/cutoff", "2"}}; // cut-off 1: table1's default quick row
+      {"film_1", "Lubrication/cutoff", "1"},
+      {"film_2", "Lubrication/cutoff", "2"}};
   const std::vector<double> masons =
       options.quick ? std::vector<double>{0.016} : std::vector<double>{0.016, 0.16};
   struct Run {
