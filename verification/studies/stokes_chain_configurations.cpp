@@ -74,6 +74,24 @@ const std::vector<HeldRun> held_runs = {
     {"sph_mn0.016_a6 held still", 0.0, 4.09457},
     {"sph_mn0.016_a6 held turning at -0.55 1/s", -0.55, 4.01348}};
 
+// SPH runs of the vertical chain (gaps a/18.75) with the centres HELD and the cylinders
+// turning freely (Particles/hold centres = true, no field): the torque-free flow of the
+// Stokes rows, measured once (built at the commit that added Particles/hold centres, one
+// thread), not rerun by the study; rates = means over the last 0.5 of gdot t = 2 of
+// cylinders.csv [1/s at gdot0], bottom cylinder first. Command:
+//   ./magchain run cases/table1_chain8.prm --set "Particles/hold centres=true" --set
+//   "Magnetics/Mason number=inf" --set "Time/end strain=2" --set "SPH/threads=1"
+struct TorqueFreeRun {
+  const char* name;
+  double sph_sigma_star;
+  std::vector<double> rates;
+};
+const std::vector<TorqueFreeRun> torque_free_runs = {
+    {"vertical a/18.75 centres held turning freely (sph a/dp=6)",
+     4.12752,
+     {-0.48683, 0.05007, 0.03489, 0.01140, 0.01140, 0.03489, 0.05007, -0.48683}},
+};
+
 double chain_tilt_deg(const std::vector<std::array<double, 2>>& c) {
   // least-squares line x = x0 + m y through the centres; tilt = atan(m)
   double sy = 0, sx = 0, syy = 0, sxy = 0;
@@ -126,7 +144,10 @@ int run_stokes_chain_configurations(const StudyOptions& options) {
       "gdot = 1); sph_sigma_star: the SPH run's own sigma*. held rows: SPH runs with the "
       "cylinders held in the sph_mn0.016_a6 configuration, no field, not turning or all "
       "turning at -0.55 1/s (the free chain's end cylinders), 'SPH rates' = those rates "
-      "(commands in the source). Rates as Omega_i / (-gdot/2), bottom cylinder first.";
+      "(commands in the source). centres-held row: SPH with the vertical chain's centres "
+      "held and the cylinders turning freely (Particles/hold centres = true, no field; "
+      "command in the source), to compare with sigma_star_torque_free. Rates as "
+      "Omega_i / (-gdot/2), bottom cylinder first.";
 
   auto solve = [&](const std::string& name, const std::vector<std::array<double, 2>>& centers,
                    const std::vector<double>& sph_rates, double sph_sigma) {
@@ -170,6 +191,13 @@ int run_stokes_chain_configurations(const StudyOptions& options) {
       centers.push_back({{c[0], c[1]}});
     solve(held.name, centers, std::vector<double>(centers.size(), held.omega / sph_shear_rate),
           held.sph_sigma_star);
+  }
+  for (const auto& run : torque_free_runs) {
+    std::vector<double> rates;
+    for (double omega : run.rates)
+      rates.push_back(omega / sph_shear_rate);
+    solve(run.name, reference::vertical_chain_centers(8, a, gap, L, H, 0), rates,
+          run.sph_sigma_star);
   }
   for (const double tilt : tilts)
     solve("straight tilt " + ResultsTable::number(tilt) + " deg",
