@@ -84,7 +84,8 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
                               flow.speed_of_sound * flow.speed_of_sound;
   // Transport pressure p_t = factor x rho c_flow^2, c_flow the speed of sound of the flow
   // alone (Morris' conditions without the cylinders' magnetic loads). Those loads raise c
-  // (Mn = 0.016: 1.31 m/s against 0.40 from the flow) but not the flow's deformation,
+  // (if SPH/magnetic loads in speed of sound is on; Mn = 0.016: 1.31 m/s against 0.40
+  // from the flow) but not the flow's deformation,
   // which is what disorders the particles; and with dt set by the viscous limit the
   // shift dv~ = dt/2 b grows like p_t, so p_t = rho c^2 would shift the particles ten
   // times harder at Mn = 0.016 than at Mn = 0.16 for the same flow. Measured on Table 1,

@@ -238,6 +238,7 @@ Scene parse_scene(ParameterHandler& prm) {
       prm.get("kernel") == "quintic spline" ? KernelKind::quintic_spline : KernelKind::wendland_c2;
   scene.sph.density_variation = quantity(prm, "SPH", "density variation", Dimension::dimensionless);
   scene.sph.speed_of_sound = quantity(prm, "SPH", "speed of sound", Dimension::velocity);
+  scene.sph.magnetic_loads_in_speed_of_sound = prm.get_bool("magnetic loads in speed of sound");
   // auto: none for the plain channel (its lattice shears exactly); 0.05 rho c^2 with
   // cylinders, where the flow around them would otherwise open voids at p <= 0 (tensile
   // instability; Morris et al. 1997 use a background pressure for flow past cylinders).
@@ -567,6 +568,13 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.declare_entry("speed of sound", "0", Anything(),
                     "Artificial speed of sound c [m/s]; 0 = from Mach <= sqrt(delta) and the "
                     "viscous condition of Morris et al. (1997)");
+  prm.declare_entry("magnetic loads in speed of sound", "false", dealii::Patterns::Bool(),
+                    "Automatic c: also Morris' body-force condition c^2 >= F a / delta with the "
+                    "cylinders' largest initial magnetic force per mass. Off: those loads act "
+                    "on the bodies, not the fluid, and in a chain the contact force balances "
+                    "them; including them raised c 3.3 times at Mn = 0.016 and sigma* of the "
+                    "held chain by 4 % (README, Table 1). summary.json reports the density "
+                    "variation reached (density_variation_max)");
   prm.declare_entry("background pressure", "auto", Anything(),
                     "Background pressure as a fraction of rho0 c^2 (against tensile "
                     "instability), in the equation of state; auto = 0.05 with cylinders and "

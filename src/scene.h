@@ -92,7 +92,8 @@ struct SPHSettings {
   double particle_spacing = 0.0;        // dp [m]; 0 = radius / particles per radius
   double smoothing_length_factor = 1.3; // h/dp
   KernelKind kernel = KernelKind::wendland_c2;
-  double density_variation = 0.01;  // delta: speed of sound chosen so |drho/rho| ~ delta
+  double density_variation = 0.01; // delta: speed of sound chosen so |drho/rho| ~ delta
+  bool magnetic_loads_in_speed_of_sound = false; // Morris' body-force condition on them
   double speed_of_sound = 0.0;      // c [m/s]; 0 = chosen from the flow (Morris et al. 1997)
   double background_pressure = 0.0; // p_b as a fraction of rho c^2 (equation of state)
   bool transport_velocity = false;  // Adami et al. (2013) transport velocity

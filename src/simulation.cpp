@@ -83,8 +83,9 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       log, options.print ? dealii::TimerOutput::summary : dealii::TimerOutput::never,
       dealii::TimerOutput::wall_times);
 
-  // The field at the initial positions first: its forces enter the speed of sound
-  // (Morris et al. 1997: c^2 >= |F| a / delta for a body force F per unit mass).
+  // The field at the initial positions first: its forces may enter the speed of sound
+  // (Morris et al. 1997: c^2 >= |F| a / delta for a body force F per unit mass; off by
+  // default, SPH/magnetic loads in speed of sound).
   MagneticCoupling magnetic(scene);
   double magnetic_acceleration = 0;
   if (magnetic.active()) {
@@ -98,7 +99,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   ChannelFlow flow;
   {
     dealii::TimerOutput::Scope scope(timer, "setup");
-    flow = build_channel_flow(scene, magnetic_acceleration);
+    flow = build_channel_flow(
+        scene, scene.sph.magnetic_loads_in_speed_of_sound ? magnetic_acceleration : 0.0);
   }
   sph::WCSPHSolver& solver = *flow.solver;
   const double dt = flow.time_step;
@@ -473,6 +475,15 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       bin_top += sigma_top;
       ++bin_count;
       if (bin_count == steps_per_bin) {
+        {
+          // Largest |rho/rho0 - 1| of the fluid (the speed of sound aims at delta).
+          const sph::ParticleArrays& p = solver.particles();
+          const double rho0 = scene.fluid.density;
+          for (std::size_t i = 0; i < p.size(); ++i)
+            if (p.is_fluid(i))
+              result.density_variation_max =
+                  std::max(result.density_variation_max, std::abs(p.density[i] / rho0 - 1.0));
+        }
         const double tb = bin_time / bin_count;
         result.time.push_back(tb);
         result.strain.push_back(flow.walls.strain(tb));
@@ -594,7 +605,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     summary.set("body_force", scene.flow.body_force);
   summary.set("steps", result.steps).set("simulated_time", t_final);
   summary.set("viscous_number_initial", result.viscous_number_initial)
-      .set("viscous_number_max", result.viscous_number_max);
+      .set("viscous_number_max", result.viscous_number_max)
+      .set("density_variation_max", result.density_variation_max);
   if (cylinder_count > 0) {
     result.cylinders = flow.cylinders.cylinders();
     result.chain = chain_shape(result.cylinders, initial_centres);

@@ -42,6 +42,7 @@ struct RunResult {
   double rotational_coupling_initial = 0, rotational_coupling_max = 0;
   double translational_coupling_max = 0;
   double viscous_number_initial = 0, viscous_number_max = 0; // dt x max_viscous_rate
+  double density_variation_max = 0; // largest |rho/rho0 - 1| of the fluid (sampled per bin)
   // RunOptions::load_average_from >= 0: per cylinder, the mean hydrodynamic load (pair forces
   // + traction correction, as integrated) over the steps with t >= load_average_from, and over
   // the last half of that window (their difference shows whether the load has settled).
