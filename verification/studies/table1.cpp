@@ -230,8 +230,10 @@ int run_table1_sensitivity(const StudyOptions& options) {
       "(baseline: Contact/range = a/18.75 = 0.0667 mm, Contact/strength = 100, "
       "SPH/transport pressure = 1 (p_t = rho c_flow^2, c_flow the speed of sound without "
       "the magnetic loads), Magnetics/re-solve distance = 0.01 a, Lubrication/cutoff = 0: "
-      "no sub-grid film, pinned so that the rows measured before the film existed stay "
-      "reproducible; the film rows switch it on with h_c in particle spacings). sigma* over "
+      "no sub-grid film, and SPH/magnetic loads in speed of sound = true (c = 1.31 m/s at "
+      "Mn = 0.016), both pinned so that the rows measured before the film and before the "
+      "speed-of-sound change stay reproducible; the film rows switch the film on with h_c "
+      "in particle spacings). sigma* over "
       "the last 0.5 of gdot t = 3 (or earlier if steady). --only LABEL_mnMASON,... (e.g. "
       "film_2_mn0.016) reruns some rows and keeps the others.";
   auto write = [&](ResultsTable& t) {
@@ -247,6 +249,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
             "Magnetics/Mason number=" + ResultsTable::number(run.mason),
             "SPH/particles per radius=6",
             "Lubrication/cutoff=0",
+            "SPH/magnetic loads in speed of sound=true",
             "Output/directory=build/verification/table1-sensitivity/" + run.label()};
         if (run.variant.parameter != "baseline")
           overrides.push_back(run.variant.parameter + "=" + run.variant.value);
