@@ -14,11 +14,13 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/base/work_stream.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/grid/grid_refinement.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/grid_tools_cache.h>
@@ -72,7 +74,8 @@ void ensure_mpi_initialized() {
   static char name[] = "magchain";
   static char* args[] = {name, nullptr};
   static char** argv = args;
-  static Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  // one rank, and deal.II's task threads on every core (WorkStream loops: assembly, forces)
+  static Utilities::MPI::MPI_InitFinalize mpi(argc, argv, numbers::invalid_unsigned_int);
 }
 
 std::vector<double> broadcast_susceptibility(const ProblemDescription& p) {
@@ -171,7 +174,8 @@ void validate(const ProblemDescription& p, const FEOptions& o) {
 struct MagnetostaticSolver::Impl {
   Impl(const ProblemDescription& p, const FEOptions& o)
       : problem(p), options(o), chi(broadcast_susceptibility(p)), fe(o.degree),
-        mapping(o.mapping_degree > 0 ? o.mapping_degree : o.degree + 1), dof_handler(tria) {
+        curved_mapping(o.mapping_degree > 0 ? o.mapping_degree : o.degree + 1),
+        mapping(curved_mapping.get_degree()), dof_handler(tria) {
     mu_relative.push_back(1.0);
     for (double c : chi)
       mu_relative.push_back(1.0 + c);
@@ -182,7 +186,12 @@ struct MagnetostaticSolver::Impl {
   std::vector<double> chi, mu_relative; // mu_relative[material id]
   Triangulation<2> tria;
   FE_Q<2> fe;
-  MappingQ<2> mapping;
+  // MappingQ through the circles' manifolds, and its support points cached once per mesh
+  // (deal.II's MappingQCache): the manifold evaluations (atan2) are then not repeated by
+  // the boundary values, the assembly, the forces and the energy.
+  MappingQ<2> curved_mapping;
+  MappingQCache<2> mapping;
+  void update_mapping() { mapping.initialize(curved_mapping, tria); }
   DoFHandler<2> dof_handler;
   AffineConstraints<double> constraints;
   SparsityPattern sparsity;
@@ -241,25 +250,43 @@ struct MagnetostaticSolver::Impl {
     substage("setup: sparsity");
   }
 
+  // Per-thread work space and per-cell result of the assembly (WorkStream, step-9).
+  struct AssemblyScratch {
+    AssemblyScratch(const Mapping<2>& mapping, const FiniteElement<2>& fe,
+                    const Quadrature<2>& quadrature, const Quadrature<1>& face_quadrature)
+        : fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values),
+          fe_face_values(mapping, fe, face_quadrature,
+                         update_values | update_quadrature_points | update_JxW_values) {}
+    AssemblyScratch(const AssemblyScratch& other)
+        : AssemblyScratch(other.fe_values.get_mapping(), other.fe_values.get_fe(),
+                          other.fe_values.get_quadrature(), other.fe_face_values.get_quadrature()) {
+    }
+    FEValues<2> fe_values;
+    FEFaceValues<2> fe_face_values;
+  };
+  struct AssemblyCopy {
+    FullMatrix<double> cell_matrix;
+    Vector<double> cell_rhs;
+    std::vector<types::global_dof_index> dofs;
+  };
+
   void assemble_system() {
     matrix = 0;
     rhs = 0;
     const QGauss<2> quadrature(fe.degree + 1);
     const QGauss<1> face_quadrature(fe.degree + 1);
-    FEValues<2> fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
-    FEFaceValues<2> fe_face_values(mapping, fe, face_quadrature,
-                                   update_values | update_quadrature_points | update_JxW_values);
     const unsigned int n = fe.n_dofs_per_cell();
-    FullMatrix<double> cell_matrix(n, n);
-    Vector<double> cell_rhs(n);
-    std::vector<types::global_dof_index> dofs(n);
     const bool robin =
         !periodic() && problem.free_space_boundary == FreeSpaceBoundary::dipole_robin;
     const double R = mesh.outer_radius, H0 = problem.applied_field, yc = mesh.cluster_center[1];
-    for (const auto& cell : dof_handler.active_cell_iterators()) {
+    auto worker = [&](const DoFHandler<2>::active_cell_iterator& cell, AssemblyScratch& scratch,
+                      AssemblyCopy& copy) {
+      FEValues<2>& fe_values = scratch.fe_values;
       fe_values.reinit(cell);
-      cell_matrix = 0;
-      cell_rhs = 0;
+      copy.cell_matrix.reinit(n, n);
+      copy.cell_rhs.reinit(n);
+      copy.dofs.resize(n);
+      FullMatrix<double>& cell_matrix = copy.cell_matrix;
       const double mu = mu_relative[cell->material_id()];
       for (unsigned int q = 0; q < quadrature.size(); ++q)
         for (unsigned int i = 0; i < n; ++i)
@@ -272,20 +299,26 @@ struct MagnetostaticSolver::Impl {
       if (robin)
         for (const unsigned int f : cell->face_indices())
           if (cell->at_boundary(f) && cell->face(f)->boundary_id() == boundary_ids::outer) {
+            FEFaceValues<2>& fe_face_values = scratch.fe_face_values;
             fe_face_values.reinit(cell, f);
             for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
               const double g = 2 * H0 * (fe_face_values.quadrature_point(q)[1] - yc) / R;
               for (unsigned int i = 0; i < n; ++i) {
                 const double vi = fe_face_values.shape_value(i, q) * fe_face_values.JxW(q);
-                cell_rhs(i) += g * vi;
+                copy.cell_rhs(i) += g * vi;
                 for (unsigned int j = 0; j < n; ++j)
                   cell_matrix(i, j) += vi * fe_face_values.shape_value(j, q) / R;
               }
             }
           }
-      cell->get_dof_indices(dofs);
-      constraints.distribute_local_to_global(cell_matrix, cell_rhs, dofs, matrix, rhs);
-    }
+      cell->get_dof_indices(copy.dofs);
+    };
+    auto copier = [&](const AssemblyCopy& copy) {
+      constraints.distribute_local_to_global(copy.cell_matrix, copy.cell_rhs, copy.dofs, matrix,
+                                             rhs);
+    };
+    WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier,
+                    AssemblyScratch(mapping, fe, quadrature, face_quadrature), AssemblyCopy());
   }
 
   unsigned int solve_linear_system() {
@@ -573,6 +606,9 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
       s.tria.execute_coarsening_and_refinement();
       result.wall_times["estimate+refine"] += timer.wall_time();
     }
+    timer.restart();
+    s.update_mapping(); // the mesh was generated, moved or refined
+    result.wall_times["mapping"] += timer.wall_time();
     timer.restart();
     if (cycle > 0 || !reuse || s.dof_handler.n_dofs() == 0)
       s.setup_system();

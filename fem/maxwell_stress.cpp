@@ -1,6 +1,7 @@
 #include "fem/maxwell_stress.h"
 
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/work_stream.h>
 #include <deal.II/fe/fe_values.h>
 
 #include <cmath>
@@ -122,6 +123,45 @@ void CutoffFunction::gradients(const Point<2>& x, const std::vector<unsigned int
   }
 }
 
+namespace {
+// Per-thread work space of the force integration (WorkStream, deal.II's step-9 pattern).
+struct ForceScratch {
+  ForceScratch(const dealii::Mapping<2>& mapping, const dealii::FiniteElement<2>& fe,
+               const dealii::Quadrature<2>& cell_quadrature,
+               const dealii::Quadrature<1>& face_quadrature)
+      : fe_values(mapping, fe, cell_quadrature,
+                  dealii::update_gradients | dealii::update_quadrature_points |
+                      dealii::update_JxW_values),
+        fe_face_values(mapping, fe, face_quadrature,
+                       dealii::update_gradients | dealii::update_quadrature_points |
+                           dealii::update_normal_vectors | dealii::update_JxW_values),
+        H(cell_quadrature.size()), H_face(face_quadrature.size()) {}
+  ForceScratch(const ForceScratch& other)
+      : ForceScratch(other.fe_values.get_mapping(), other.fe_values.get_fe(),
+                     other.fe_values.get_quadrature(), other.fe_face_values.get_quadrature()) {}
+  dealii::FEValues<2> fe_values;
+  dealii::FEFaceValues<2> fe_face_values;
+  std::vector<Tensor<1, 2>> H, H_face, grad_gs;
+};
+
+// One cell's contributions to the loads of the cylinders it touches.
+struct ForceCopy {
+  std::vector<std::pair<unsigned int, Load>> volume, surface;
+};
+
+// A fluid cell next to a cylinder or inside some cut-off shell, with those cylinders.
+struct ForceCell {
+  dealii::DoFHandler<2>::active_cell_iterator cell;
+  std::vector<unsigned int> touching;
+};
+
+void add(Load& sum, const Load& part) {
+  sum.force_x += part.force_x;
+  sum.force_y += part.force_y;
+  sum.torque_z += part.torque_z;
+}
+} // namespace
+
 ForceIntegrals maxwell_stress_forces(const dealii::Mapping<2>& mapping,
                                      const dealii::DoFHandler<2>& dof_handler,
                                      const dealii::Vector<double>& solution,
@@ -136,67 +176,88 @@ ForceIntegrals maxwell_stress_forces(const dealii::Mapping<2>& mapping,
   // pair 5.7e-3 against 4.0e-4 with degree + 6; verification/results/fem-forces.md).
   const dealii::QGauss<2> cell_quadrature(fe.degree + 6);
   const dealii::QGauss<1> face_quadrature(fe.degree + 2);
-  dealii::FEValues<2> fe_values(mapping, fe, cell_quadrature,
-                                dealii::update_gradients | dealii::update_quadrature_points |
-                                    dealii::update_JxW_values);
-  dealii::FEFaceValues<2> fe_face_values(
-      mapping, fe, face_quadrature,
-      dealii::update_gradients | dealii::update_quadrature_points | dealii::update_normal_vectors |
-          dealii::update_JxW_values);
-  std::vector<Tensor<1, 2>> H(cell_quadrature.size()), H_face(face_quadrature.size());
-  std::vector<unsigned int> touching;
-  std::vector<Tensor<1, 2>> grad_gs;
 
+  // the fluid cells that contribute: a face on a circle, or inside some shell
+  std::vector<ForceCell> cells;
   for (const auto& cell : dof_handler.active_cell_iterators()) {
     if (cell->material_id() != 0)
       continue;
+    ForceCell entry{cell, {}};
+    const double diameter = cell->diameter();
+    for (unsigned int i = 0; i < n_cylinders; ++i)
+      if (cutoff.offset(i, cell->center()).norm() - diameter < cutoff.support_radius(i))
+        entry.touching.push_back(i);
+    bool on_circle = false;
+    for (const unsigned int f : cell->face_indices())
+      on_circle = on_circle || (!cell->at_boundary(f) && cell->neighbor(f)->material_id() != 0);
+    if (on_circle || !entry.touching.empty())
+      cells.push_back(std::move(entry));
+  }
+
+  auto worker = [&](const std::vector<ForceCell>::const_iterator& entry, ForceScratch& scratch,
+                    ForceCopy& copy) {
+    copy.volume.clear();
+    copy.surface.clear();
+    const auto& cell = entry->cell;
     // surface: faces shared with a cylinder, traces from this (fluid) side
     for (const unsigned int f : cell->face_indices()) {
       if (cell->at_boundary(f) || cell->neighbor(f)->material_id() == 0)
         continue;
       const unsigned int i = cell->neighbor(f)->material_id() - 1;
-      fe_face_values.reinit(cell, f);
-      fe_face_values.get_function_gradients(solution, H_face);
+      scratch.fe_face_values.reinit(cell, f);
+      scratch.fe_face_values.get_function_gradients(solution, scratch.H_face);
+      Load load;
       for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
-        const Tensor<1, 2> n = -fe_face_values.normal_vector(q); // out of the cylinder
-        const Tensor<1, 2> t = stress_times(H_face[q], n, mu0) * fe_face_values.JxW(q);
-        const Tensor<1, 2> r = cutoff.offset(i, fe_face_values.quadrature_point(q));
-        result.surface[i].force_x += t[0];
-        result.surface[i].force_y += t[1];
-        result.surface[i].torque_z += r[0] * t[1] - r[1] * t[0];
+        const Tensor<1, 2> n = -scratch.fe_face_values.normal_vector(q); // out of the cylinder
+        const Tensor<1, 2> t =
+            stress_times(scratch.H_face[q], n, mu0) * scratch.fe_face_values.JxW(q);
+        const Tensor<1, 2> r = cutoff.offset(i, scratch.fe_face_values.quadrature_point(q));
+        load.force_x += t[0];
+        load.force_y += t[1];
+        load.torque_z += r[0] * t[1] - r[1] * t[0];
       }
+      copy.surface.emplace_back(i, load);
     }
     // volume: cells inside some cut-off shell
-    touching.clear();
-    const double diameter = cell->diameter();
-    for (unsigned int i = 0; i < n_cylinders; ++i)
-      if (cutoff.offset(i, cell->center()).norm() - diameter < cutoff.support_radius(i))
-        touching.push_back(i);
+    const std::vector<unsigned int>& touching = entry->touching;
     if (touching.empty())
-      continue;
-    fe_values.reinit(cell);
-    fe_values.get_function_gradients(solution, H);
+      return;
+    scratch.fe_values.reinit(cell);
+    scratch.fe_values.get_function_gradients(solution, scratch.H);
+    const std::size_t first = copy.volume.size();
+    for (const unsigned int i : touching)
+      copy.volume.emplace_back(i, Load{});
     for (unsigned int q = 0; q < cell_quadrature.size(); ++q) {
-      const Point<2>& x = fe_values.quadrature_point(q);
-      cutoff.gradients(x, touching, grad_gs);
+      const Point<2>& x = scratch.fe_values.quadrature_point(q);
+      cutoff.gradients(x, touching, scratch.grad_gs);
       for (std::size_t c = 0; c < touching.size(); ++c) {
-        const unsigned int i = touching[c];
-        const Tensor<1, 2>& grad_g = grad_gs[c];
+        const Tensor<1, 2>& grad_g = scratch.grad_gs[c];
         if (grad_g.norm_square() == 0)
           continue;
         // force: the quadratic part T(h), h = H - H0; torque: T(H) - T(H0) (see the header)
-        const Tensor<1, 2> disturbance = H[q] - applied_field;
-        const Tensor<1, 2> f = -stress_times(disturbance, grad_g, mu0) * fe_values.JxW(q);
+        const double JxW = scratch.fe_values.JxW(q);
+        const Tensor<1, 2> disturbance = scratch.H[q] - applied_field;
+        const Tensor<1, 2> f = -stress_times(disturbance, grad_g, mu0) * JxW;
         const Tensor<1, 2> t =
-            -(stress_times(H[q], grad_g, mu0) - stress_times(applied_field, grad_g, mu0)) *
-            fe_values.JxW(q);
-        const Tensor<1, 2> r = cutoff.offset(i, x);
-        result.volume[i].force_x += f[0];
-        result.volume[i].force_y += f[1];
-        result.volume[i].torque_z += r[0] * t[1] - r[1] * t[0];
+            -(stress_times(scratch.H[q], grad_g, mu0) - stress_times(applied_field, grad_g, mu0)) *
+            JxW;
+        const Tensor<1, 2> r = cutoff.offset(touching[c], x);
+        Load& load = copy.volume[first + c].second;
+        load.force_x += f[0];
+        load.force_y += f[1];
+        load.torque_z += r[0] * t[1] - r[1] * t[0];
       }
     }
-  }
+  };
+  // the copier runs in cell order, so the sums do not depend on the thread count
+  auto copier = [&](const ForceCopy& copy) {
+    for (const auto& [i, load] : copy.volume)
+      add(result.volume[i], load);
+    for (const auto& [i, load] : copy.surface)
+      add(result.surface[i], load);
+  };
+  dealii::WorkStream::run(cells.cbegin(), cells.cend(), worker, copier,
+                          ForceScratch(mapping, fe, cell_quadrature, face_quadrature), ForceCopy());
   return result;
 }
 
