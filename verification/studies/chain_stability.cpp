@@ -17,15 +17,26 @@ int run_chain_stability(const StudyOptions& options) {
   struct Case {
     double mason, chi;
     bool implicit_viscosity; // SPH/viscous step = implicit
+    bool implicit_contact;   // Contact/implicit = true (with the implicit viscous step)
+    std::string label() const {
+      return "mn" + ResultsTable::number(mason) + "_chi" + ResultsTable::number(chi) +
+             (implicit_viscosity ? "_implicit" : "") + (implicit_contact ? "_contact" : "");
+    }
   };
+  // explicit; implicit viscous step; implicit viscous step and implicit contact (no contact
+  // limit on dt, which binds in strong fields)
   std::vector<Case> cases;
-  for (const bool implicit : {false, true})
+  for (const auto [implicit_viscosity, implicit_contact] :
+       {std::pair{false, false}, {true, false}, {true, true}})
     for (auto [mason, chi] : {std::pair{0.005, 1.0}, {0.016, 10.0}, {0.005, 10.0}})
-      cases.push_back({mason, chi, implicit});
+      cases.push_back({mason, chi, implicit_viscosity, implicit_contact});
+  cases = select_cases(cases, options);
   const double strain = options.quick ? 0.5 : 2.0;
-  ResultsTable table("chain-stability", {"mason", "chi", "a_over_dp", "viscous_step", "strain",
-                                         "completed", "failure", "tilt_deg", "smallest_gap_over_dp",
-                                         "speed_of_sound", "time_step", "wall_time_s", "quick"});
+  ResultsTable table("chain-stability",
+                     {"mason", "chi", "a_over_dp", "viscous_step", "contact_step", "strain",
+                      "completed", "failure", "tilt_deg", "smallest_gap_over_dp", "speed_of_sound",
+                      "time_step", "wall_time_s", "quick"});
+  table.keep_other_cases({"mason", "chi", "viscous_step", "contact_step"});
   std::vector<std::vector<std::string>> rows(cases.size());
   run_cases_in_parallel(
       cases.size(),
@@ -37,7 +48,9 @@ int run_chain_stability(const StudyOptions& options) {
              "Particles/susceptibility=" + ResultsTable::number(c.chi),
              "Time/end strain=" + ResultsTable::number(strain), "Rheology/steady tolerance=1e-9",
              std::string("SPH/viscous step=") + (c.implicit_viscosity ? "implicit" : "explicit"),
-             "Output/directory=build/verification/chain-stability/run" + std::to_string(k)});
+             std::string("Contact/implicit=") + (c.implicit_contact ? "true" : "false"),
+             "Output/directory=build/verification/chain-stability/" + c.label() +
+                 (options.quick ? "_quick" : "")});
         RunOptions run_options;
         run_options.print = false;
         const RunResult r = simulate(scene, run_options);
@@ -50,6 +63,7 @@ int run_chain_stability(const StudyOptions& options) {
                    ResultsTable::number(c.chi),
                    "6",
                    c.implicit_viscosity ? "implicit" : "explicit",
+                   c.implicit_contact ? "implicit" : "explicit",
                    ResultsTable::number(r.steps * r.time_step * scene.flow.shear_rate_amplitude, 4),
                    r.completed ? "1" : "0",
                    failure.empty() ? "-" : failure,
@@ -76,7 +90,8 @@ int run_chain_stability(const StudyOptions& options) {
       "(the chain held or broke up physically), 0: it stopped with the message in "
       "failure. viscous_step: explicit (dt <= 0.0625 h^2/nu) or implicit (the backward-Euler "
       "viscous step, sph/implicit_viscosity.h; dt from the acoustic CFL and contact "
-      "limits).");
+      "limits). contact_step: explicit (dt <= 0.2 sqrt(m/2k)) or implicit (the contact force "
+      "linearised in the body update, Contact/implicit; no contact limit on dt).");
   std::cerr << "wrote " << options.results_directory << "/chain-stability.{csv,md}\n";
   return 0;
 }
@@ -85,7 +100,7 @@ const StudyRegistration
     registration("chain-stability",
                  "Table 1 chain at Mn down to 0.005 and chi up to 10: holds, breaks or stops "
                  "cleanly",
-                 run_chain_stability);
+                 run_chain_stability, /*selectable_cases=*/true);
 
 } // namespace
 } // namespace magchain::verification

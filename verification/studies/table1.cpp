@@ -62,21 +62,7 @@ int run_table1(const StudyOptions& options) {
         if (std::string(solver) == "fe" || r <= 12.5)
           cases.push_back({solver, mason, r, false});
       }
-  if (!options.only.empty()) {
-    std::vector<Table1Case> selected;
-    for (const auto& label : options.only) {
-      const auto found = std::find_if(cases.begin(), cases.end(),
-                                      [&](const Table1Case& c) { return c.label() == label; });
-      if (found == cases.end()) {
-        std::string known;
-        for (const auto& c : cases)
-          known += " " + c.label();
-        throw InputError("--only: no case '" + label + "' in this variant (cases:" + known + ")");
-      }
-      selected.push_back(*found);
-    }
-    cases = selected;
-  }
+  cases = select_cases(cases, options);
 
   ResultsTable table("table1", {"magnetics", "viscous_step", "contact_step", "mason", "a_over_dp",
                                 "sigma_star", "reference", "error_percent", "wall_time_s", "quick",
@@ -200,6 +186,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
   const std::vector<Variant> variants = {{"baseline", "baseline", ""},
                                          {"contact_range_half", "Contact/range", "0.0333333 mm"},
                                          {"contact_range_double", "Contact/range", "0.133333 mm"},
+                                         {"contact_range_quarter", "Contact/range", "0.0166667 mm"},
                                          {"contact_strength_300", "Contact/strength", "300"},
                                          {"transport_0.3", "SPH/transport pressure", "0.3"},
                                          {"transport_3", "SPH/transport pressure", "3"},
@@ -230,21 +217,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
     for (const bool loads_in_c : {false, true})
       for (const auto& v : variants)
         runs.push_back({mason, loads_in_c, v});
-  if (!options.only.empty()) {
-    std::vector<Run> selected;
-    for (const auto& label : options.only) {
-      const auto found =
-          std::find_if(runs.begin(), runs.end(), [&](const Run& r) { return r.label() == label; });
-      if (found == runs.end()) {
-        std::string known;
-        for (const auto& r : runs)
-          known += " " + r.label();
-        throw InputError("--only: no case '" + label + "' in this variant (cases:" + known + ")");
-      }
-      selected.push_back(*found);
-    }
-    runs = selected;
-  }
+  runs = select_cases(runs, options);
   ResultsTable table("table1-sensitivity",
                      {"mason", "speed_of_sound", "viscous_step", "parameter", "value", "sigma_star",
                       "reference", "error_percent", "tilt_deg", "smallest_gap_over_dp",
