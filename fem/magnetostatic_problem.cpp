@@ -245,9 +245,18 @@ struct MagnetostaticSolver::Impl {
     DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
     sparsity.copy_from(dsp);
     matrix.reinit(sparsity);
-    solution.reinit(dof_handler.n_dofs());
     rhs.reinit(dof_handler.n_dofs());
     substage("setup: sparsity");
+    // first guess of CG on a new mesh: the applied potential H0 (y - y_ref), which the
+    // Dirichlet and periodicity constraints already satisfy (a moved mesh starts from the
+    // previous solution instead)
+    const double y_ref = periodic() ? 0.0 : mesh.cluster_center[1];
+    solution.reinit(dof_handler.n_dofs());
+    VectorTools::interpolate(mapping, dof_handler,
+                             ScalarFunctionFromFunctionObject<2>(
+                                 [H0, y_ref](const Point<2>& x) { return H0 * (x[1] - y_ref); }),
+                             solution);
+    substage("setup: first guess");
   }
 
   // Per-thread work space and per-cell result of the assembly (WorkStream, step-9).

@@ -42,6 +42,13 @@ CutoffFunction::CutoffFunction(const std::vector<std::array<double, 2>>& centers
       throw FEInputError("Particles/centers: cylinder " + std::to_string(i + 1) +
                          " touches a wall; no room for the force cut-off");
   }
+  neighbours.resize(centers.size());
+  for (unsigned int i = 0; i < centers.size(); ++i)
+    for (unsigned int k = 0; k < centers.size(); ++k) {
+      Point<2> ck(centers[k][0], centers[k][1]);
+      if (k == i || offset(i, ck).norm() - 2 * radius < width[i] + width[k])
+        neighbours[i].push_back(k);
+    }
 }
 
 Tensor<1, 2> CutoffFunction::offset(unsigned int i, const Point<2>& x) const {
@@ -68,7 +75,7 @@ double CutoffFunction::value(unsigned int i, const Point<2>& x, Tensor<1, 2>& gr
   Tensor<1, 2> grad_W;
   double wi = 0;
   Tensor<1, 2> grad_wi;
-  for (unsigned int k = 0; k < centers.size(); ++k) {
+  for (const unsigned int k : neighbours[i]) {
     const Tensor<1, 2> dk = offset(k, x);
     const double rk = dk.norm();
     const double sk = std::max(rk - radius, 1e-14 * radius);
@@ -90,36 +97,34 @@ double CutoffFunction::value(unsigned int i, const Point<2>& x, Tensor<1, 2>& gr
 void CutoffFunction::gradients(const Point<2>& x, const std::vector<unsigned int>& cylinders,
                                std::vector<Tensor<1, 2>>& gradients) const {
   gradients.assign(cylinders.size(), Tensor<1, 2>());
-  // the weights w_k = s_k^-2 of every cylinder and their sum (see value())
-  thread_local std::vector<Tensor<1, 2>> offsets, weight_gradients;
-  thread_local std::vector<double> distances, weights;
-  const std::size_t n = centers.size();
-  offsets.resize(n);
-  weight_gradients.resize(n);
-  distances.resize(n);
-  weights.resize(n);
-  double W = 0;
-  Tensor<1, 2> grad_W;
-  for (unsigned int k = 0; k < n; ++k) {
-    offsets[k] = offset(k, x);
-    const double rk = offsets[k].norm();
-    distances[k] = rk;
-    const double sk = std::max(rk - radius, 1e-14 * radius);
-    weights[k] = 1.0 / (sk * sk);
-    weight_gradients[k] = (-2.0 / (sk * sk * sk)) * (offsets[k] / rk);
-    W += weights[k];
-    grad_W += weight_gradients[k];
-  }
   for (std::size_t c = 0; c < cylinders.size(); ++c) {
     const unsigned int i = cylinders[c];
-    const double si = distances[i] - radius;
+    const Tensor<1, 2> di = offset(i, x);
+    const double ri = di.norm();
+    const double si = ri - radius;
     if (si >= width[i])
       continue;
+    // the weights w_k = s_k^-2 over K_i, their sum and its gradient (see value())
+    double W = 0, wi = 0;
+    Tensor<1, 2> grad_W, grad_wi;
+    for (const unsigned int k : neighbours[i]) {
+      const Tensor<1, 2> dk = k == i ? di : offset(k, x);
+      const double rk = k == i ? ri : dk.norm();
+      const double sk = std::max(rk - radius, 1e-14 * radius);
+      const double wk = 1.0 / (sk * sk);
+      const Tensor<1, 2> grad_wk = (-2.0 / (sk * sk * sk)) * (dk / rk);
+      W += wk;
+      grad_W += grad_wk;
+      if (k == i) {
+        wi = wk;
+        grad_wi = grad_wk;
+      }
+    }
     double dS;
     const double S = smooth_step(si / width[i], dS);
-    const double R = weights[i] / W;
-    const Tensor<1, 2> grad_R = (weight_gradients[i] * W - weights[i] * grad_W) / (W * W);
-    gradients[c] = (dS / width[i]) * R * (offsets[i] / distances[i]) + S * grad_R;
+    const double R = wi / W;
+    const Tensor<1, 2> grad_R = (grad_wi * W - wi * grad_W) / (W * W);
+    gradients[c] = (dS / width[i]) * R * (di / ri) + S * grad_R;
   }
 }
 

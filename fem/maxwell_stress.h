@@ -40,19 +40,24 @@
 
 namespace magchain::fem {
 
-/// The smooth cut-off g_i: a partition of unity between the cylinders,
-///   g_i = S(s_i / w_i) * s_i^-2 / sum_k s_k^-2,  s_k = |x - c_k| - a (surface distance),
-/// with S a C^2 step (1 at 0, 0 at 1) and w_i the shell width, shrunk to keep clear of
-/// the channel walls. g_i = 1 on dC_i and 0 on the other circles and the walls.
-/// Distances are periodic (minimum image) in a channel.
+/// The smooth cut-off g_i, shared out between neighbouring cylinders,
+///   g_i = S(s_i / w_i) * s_i^-2 / sum_{k in K_i} s_k^-2,  s_k = |x - c_k| - a (surface
+/// distance), with S a C^2 step (1 at 0, 0 at 1), w_i the shell width, shrunk to keep
+/// clear of the channel walls, and K_i the cylinders whose shells overlap that of i,
+/// |c_k - c_i| - 2a < w_i + w_k (i included). g_i = 1 on dC_i and 0 on the other circles
+/// (those outside K_i lie outside its shell) and the walls, which is all the force
+/// formula needs; and sum_i g_i <= 1 everywhere (every cylinder whose shell holds x is in
+/// the K_i of every other one whose shell holds x), which keeps the mesh motion
+/// u = sum_i d_i g_i a blend of the cylinders' displacements. Summing over K_i instead of
+/// all cylinders costs O(neighbours) per point. Distances are periodic (minimum image) in
+/// a channel.
 class CutoffFunction {
 public:
   CutoffFunction(const std::vector<std::array<double, 2>>& centers, double radius,
                  double shell_width, bool periodic, double length, double height);
   /// g_i(x) and grad g_i(x).
   double value(unsigned int i, const dealii::Point<2>& x, dealii::Tensor<1, 2>& gradient) const;
-  /// grad g_i(x) for every i in `cylinders` (gradients[k] for cylinders[k]): the same as
-  /// value(), with the partition-of-unity weights summed once for all of them.
+  /// grad g_i(x) for every i in `cylinders` (gradients[k] for cylinders[k]), as value().
   void gradients(const dealii::Point<2>& x, const std::vector<unsigned int>& cylinders,
                  std::vector<dealii::Tensor<1, 2>>& gradients) const;
   /// x - c_i (minimum image).
@@ -63,6 +68,7 @@ private:
   std::vector<std::array<double, 2>> centers;
   double radius;
   std::vector<double> width;
+  std::vector<std::vector<unsigned int>> neighbours; // K_i
   bool periodic;
   double length;
 };
