@@ -84,7 +84,8 @@ int run_table1(const StudyOptions& options) {
       "between), transport velocity with p_t = rho c_flow^2 (c_flow: the speed of sound "
       "without the magnetic loads) and no background pressure in the equation of state. "
       "sigma* = mean of both wall stresses "
-      "over the last 0.5 strain (up to gdot t = 3 simulated); steady_reached: three "
+      "over the last 0.5 strain (up to gdot t = 8 simulated; rows with strain 3 were run when "
+      "the limit was 3); steady_reached: three "
       "successive windows within 2e-3. viscous_step: explicit, dt <= 0.0625 h^2/nu; implicit, "
       "the backward-Euler viscous step (sph/implicit_viscosity.h), dt from the acoustic CFL "
       "and contact limits. contact_step: explicit, dt <= 0.2 sqrt(m/2k); implicit, the contact "
@@ -240,7 +241,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
       "run was before the Mn = 0.016 excess was traced to it. viscous_step: explicit for the "
       "flow+magnetic rows (as measured then), implicit (sph/implicit_viscosity.h) for the "
       "flow rows. sigma* over the last 0.5 of "
-      "gdot t = 3 (or earlier if steady). --only LABEL_mnMASON,... (e.g. film_2_mn0.016, or "
+      "gdot t = 8 (or earlier if steady). --only LABEL_mnMASON,... (e.g. film_2_mn0.016, or "
       "film_2_cmag_mn0.016 for the former speed of sound) reruns some rows and keeps the "
       "others.";
   auto write = [&](ResultsTable& t) {
