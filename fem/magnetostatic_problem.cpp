@@ -12,6 +12,7 @@
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/work_stream.h>
@@ -74,8 +75,9 @@ void ensure_mpi_initialized() {
   static char name[] = "magchain";
   static char* args[] = {name, nullptr};
   static char** argv = args;
-  // one rank, and deal.II's task threads on every core (WorkStream loops: assembly, forces)
-  static Utilities::MPI::MPI_InitFinalize mpi(argc, argv, numbers::invalid_unsigned_int);
+  // one rank; deal.II's task threads (WorkStream loops: assembly, forces) as many as before
+  // (all cores, or the limit the caller set: SPH/threads)
+  static Utilities::MPI::MPI_InitFinalize mpi(argc, argv, MultithreadInfo::n_threads());
 }
 
 std::vector<double> broadcast_susceptibility(const ProblemDescription& p) {

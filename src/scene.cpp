@@ -609,7 +609,9 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "(sph/implicit_viscosity.h)");
   prm.declare_entry("implicit viscous tolerance", "1e-8", Anything(),
                     "Relative residual |r|/|b| at which the implicit viscous solve stops");
-  prm.declare_entry("threads", "0", Anything(), "OpenMP threads for the SPH loops; 0 = all cores");
+  prm.declare_entry("threads", "0", Anything(),
+                    "Threads of the SPH loops (OpenMP) and of the FE solver's assembly and force "
+                    "integrals (deal.II tasks); 0 = all cores");
   prm.leave_subsection();
 
   prm.enter_subsection("Time");

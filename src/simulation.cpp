@@ -6,6 +6,7 @@
 #include "output.h"
 #include "progress.h"
 
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/timer.h>
 
 #include <omp.h>
@@ -72,8 +73,10 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       scene.magnetics.solver == MagneticSolverKind::none)
     throw InputError("Magnetics/solver: the scene applies a field to its cylinders; choose fe "
                      "or sph (or set Magnetics/applied field = 0)");
-  if (scene.sph.threads > 0)
+  if (scene.sph.threads > 0) {
     omp_set_num_threads(scene.sph.threads);
+    dealii::MultithreadInfo::set_thread_limit(scene.sph.threads); // the FE solver's tasks
+  }
 
   const auto wall_start = std::chrono::steady_clock::now();
   const double earlier_wall_time_s = options.resume ? options.resume->elapsed_wall_time_s : 0.0;
