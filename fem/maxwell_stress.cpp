@@ -70,7 +70,7 @@ double CutoffFunction::value(unsigned int i, const Point<2>& x, Tensor<1, 2>& gr
   double dS;
   const double S = smooth_step(si / width[i], dS);
   const Tensor<1, 2> grad_si = di / ri;
-  // partition of unity with weights w_k = s_k^-2
+  // shared out over K_i with the weights w_k = s_k^-2
   double W = 0;
   Tensor<1, 2> grad_W;
   double wi = 0;
@@ -96,36 +96,9 @@ double CutoffFunction::value(unsigned int i, const Point<2>& x, Tensor<1, 2>& gr
 
 void CutoffFunction::gradients(const Point<2>& x, const std::vector<unsigned int>& cylinders,
                                std::vector<Tensor<1, 2>>& gradients) const {
-  gradients.assign(cylinders.size(), Tensor<1, 2>());
-  for (std::size_t c = 0; c < cylinders.size(); ++c) {
-    const unsigned int i = cylinders[c];
-    const Tensor<1, 2> di = offset(i, x);
-    const double ri = di.norm();
-    const double si = ri - radius;
-    if (si >= width[i])
-      continue;
-    // the weights w_k = s_k^-2 over K_i, their sum and its gradient (see value())
-    double W = 0, wi = 0;
-    Tensor<1, 2> grad_W, grad_wi;
-    for (const unsigned int k : neighbours[i]) {
-      const Tensor<1, 2> dk = k == i ? di : offset(k, x);
-      const double rk = k == i ? ri : dk.norm();
-      const double sk = std::max(rk - radius, 1e-14 * radius);
-      const double wk = 1.0 / (sk * sk);
-      const Tensor<1, 2> grad_wk = (-2.0 / (sk * sk * sk)) * (dk / rk);
-      W += wk;
-      grad_W += grad_wk;
-      if (k == i) {
-        wi = wk;
-        grad_wi = grad_wk;
-      }
-    }
-    double dS;
-    const double S = smooth_step(si / width[i], dS);
-    const double R = wi / W;
-    const Tensor<1, 2> grad_R = (grad_wi * W - wi * grad_W) / (W * W);
-    gradients[c] = (dS / width[i]) * R * (di / ri) + S * grad_R;
-  }
+  gradients.resize(cylinders.size());
+  for (std::size_t c = 0; c < cylinders.size(); ++c)
+    value(cylinders[c], x, gradients[c]);
 }
 
 namespace {
