@@ -445,7 +445,7 @@ struct MagnetostaticSolver::Impl {
     data_out.write_vtu(out);
   }
 
-  // Moves every vertex by u(x) = sum_i d_i g_i(x), g_i the partition-of-unity cut-off
+  // Moves every vertex by u(x) = sum_i d_i g_i(x), g_i the force cut-off (sum_i g_i <= 1)
   // (1 on and inside circle i, 0 on the others, the walls and the periodic cut, which
   // therefore stays straight and matched to its image).
   void move_mesh(const std::vector<std::array<double, 2>>& new_centers) {

@@ -112,7 +112,7 @@ void validate(const ProblemDescription& problem, const FEOptions& options);
 
 /// A solver kept across calls: the first solve() generates (and adaptively refines) the
 /// mesh; later calls with moved cylinders reuse it, moving the vertices with the
-/// cylinders (smooth partition-of-unity displacement, interface vertices rigidly), while
+/// cylinders (smooth blended displacement, interface vertices rigidly), while
 /// every gap and wall distance changed by less than options.reuse_strain of itself since
 /// the mesh was generated; otherwise the mesh is regenerated. The decision and its cost
 /// are in the result (remeshed, wall_times).
