@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,28 @@
 namespace magchain {
 
 namespace {
+
+// A library's multi-line message (deal.II exceptions: file, condition, "Additional
+// information: ...") as one line for the log, summary.json and CSV tables: the additional
+// information if there is one, with runs of whitespace collapsed.
+std::string one_line(const std::string& message) {
+  const std::string marker = "Additional information:";
+  const std::size_t at = message.find(marker);
+  std::string text = at == std::string::npos ? message : message.substr(at + marker.size());
+  const std::size_t tips = text.find("This error message can indicate");
+  if (at != std::string::npos && tips != std::string::npos)
+    text.erase(tips);
+  std::string out;
+  for (const char c : text) {
+    const bool space = std::isspace(static_cast<unsigned char>(c));
+    if (space && (out.empty() || out.back() == ' '))
+      continue;
+    out += space ? ' ' : c;
+  }
+  while (!out.empty() && out.back() == ' ')
+    out.pop_back();
+  return out;
+}
 
 std::string output_directory(const Scene& scene) {
   return scene.output.directory.empty() ? "output/" + scene.name : scene.output.directory;
@@ -351,7 +374,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         } catch (const std::exception& error) {
           // e.g. no valid mesh for this configuration: stop like an unstable run (the
           // summary and everything written so far are kept)
-          problem = {false, std::string("magnetic solve failed: ") + error.what()};
+          problem = {false, "magnetic solve failed: " + one_line(error.what())};
         }
       }
       contact_summary = sph::contact_forces(centres, scene.particles.radius, scene.domain.length,
