@@ -335,7 +335,6 @@ FittedMesh generate_fitted_mesh(const ProblemDescription& p, const FEOptions& o,
     for (std::size_t attempt = 0;; ++attempt) {
       if (fallbacks[attempt].option)
         gmsh::option::setNumber(fallbacks[attempt].option, fallbacks[attempt].value);
-      size_scale = fallbacks[attempt].size_scale;
       gmsh::model::mesh::generate(2);
       lap("gmsh 2D");
 
@@ -388,7 +387,7 @@ FittedMesh generate_fitted_mesh(const ProblemDescription& p, const FEOptions& o,
                                  "recombination and mesh sizes 7 % off; change "
                                  "Magnetics/FE/gap cells or cylinder mesh size slightly");
       ++mesh.regenerations;
-      size_scale = fallbacks[attempt + 1].size_scale;
+      size_scale = fallbacks[attempt + 1].size_scale; // before the 1D mesh: both use it
       gmsh::model::mesh::clear();
       gmsh::model::mesh::generate(1);
     }

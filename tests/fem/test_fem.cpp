@@ -248,3 +248,45 @@ TEST(FECutoff, ValuesAndGradient) {
   }
   EXPECT_LT(worst, 1e-7);
 }
+
+// The cut-off shared out over the neighbouring cylinders only (K_i): along a chain of five,
+// g_i is 1 on circle i and 0 on every other circle (those outside K_i lie beyond its shell),
+// the g_i never sum to more than 1 (what the mesh motion needs), and gradients() returns
+// value()'s gradient for several cylinders at once.
+TEST(FECutoff, NeighbourWeightsKeepTheCircleValuesAndSumAtMostOne) {
+  std::vector<std::array<double, 2>> centers;
+  for (int i = 0; i < 5; ++i)
+    centers.push_back({{0.0, 2.06 * i}}); // gaps 0.06 a: every neighbour inside the shell
+  const CutoffFunction g(centers, 1.0, 1.0, false, 0, 0);
+  dealii::Tensor<1, 2> grad;
+  for (unsigned int i = 0; i < 5; ++i)
+    for (unsigned int k = 0; k < 5; ++k)
+      for (const double angle : {0.0, 1.0, 2.5, 4.0}) {
+        const dealii::Point<2> on_circle(centers[k][0] + std::cos(angle),
+                                         centers[k][1] + std::sin(angle));
+        EXPECT_NEAR(g.value(i, on_circle, grad), i == k ? 1.0 : 0.0, 1e-9)
+            << "g_" << i << " on circle " << k;
+      }
+  double largest_sum = 0;
+  std::vector<unsigned int> all = {0, 1, 2, 3, 4};
+  std::vector<dealii::Tensor<1, 2>> gradients;
+  for (double x = -1.9; x <= 1.9; x += 0.13)
+    for (double y = -1.9; y <= 10.1; y += 0.11) {
+      const dealii::Point<2> p(x, y);
+      bool inside = false;
+      for (const auto& c : centers)
+        inside = inside || std::hypot(x - c[0], y - c[1]) < 1.0;
+      if (inside)
+        continue;
+      double sum = 0;
+      g.gradients(p, all, gradients);
+      for (unsigned int i = 0; i < 5; ++i) {
+        sum += g.value(i, p, grad);
+        EXPECT_EQ(gradients[i][0], grad[0]);
+        EXPECT_EQ(gradients[i][1], grad[1]);
+      }
+      largest_sum = std::max(largest_sum, sum);
+    }
+  EXPECT_LE(largest_sum, 1.0 + 1e-12);
+  EXPECT_GT(largest_sum, 0.99); // next to a circle the sum reaches 1
+}

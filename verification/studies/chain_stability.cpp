@@ -38,6 +38,24 @@ int run_chain_stability(const StudyOptions& options) {
                       "time_step", "wall_time_s", "quick"});
   table.keep_other_cases({"mason", "chi", "viscous_step", "contact_step"});
   std::vector<std::vector<std::string>> rows(cases.size());
+  const std::string command =
+      std::string("./magchain verify chain-stability") + (options.quick ? " --quick" : "");
+  // after every run, so that a stopped study keeps its finished rows
+  auto write_finished = [&] {
+    ResultsTable finished = table;
+    for (const auto& row : rows)
+      if (!row.empty())
+        finished.add_row(row);
+    finished.write(
+        options.results_directory, "Chain of 8 under strong fields: stability", command,
+        "cases/table1_chain8.prm (a/dp = 6, FE magnetics, contact range a/18.75 and strength "
+        "100) with Mn and chi changed; completed = 1: the run reached the end strain "
+        "(the chain held or broke up physically), 0: it stopped with the message in "
+        "failure. viscous_step: explicit (dt <= 0.0625 h^2/nu) or implicit (the backward-Euler "
+        "viscous step, sph/implicit_viscosity.h; dt from the acoustic CFL and contact "
+        "limits). contact_step: explicit (dt <= 0.2 sqrt(m/2k)) or implicit (the contact force "
+        "linearised in the body update, Contact/implicit; no contact limit on dt).");
+  };
   run_cases_in_parallel(
       cases.size(),
       [&](std::size_t k, std::mutex& mutex) {
@@ -77,21 +95,9 @@ int run_chain_stability(const StudyOptions& options) {
                   << (r.completed ? "completed" : r.failure) << ", tilt " << r.chain.tilt_deg
                   << " deg, smallest gap " << r.smallest_gap / scene.particle_spacing() << " dp, "
                   << r.wall_time_s << " s\n";
+        write_finished();
       },
       /*workers=*/1);
-  for (const auto& row : rows)
-    table.add_row(row);
-  const std::string command =
-      std::string("./magchain verify chain-stability") + (options.quick ? " --quick" : "");
-  table.write(
-      options.results_directory, "Chain of 8 under strong fields: stability", command,
-      "cases/table1_chain8.prm (a/dp = 6, FE magnetics, contact range a/18.75 and strength "
-      "100) with Mn and chi changed; completed = 1: the run reached the end strain "
-      "(the chain held or broke up physically), 0: it stopped with the message in "
-      "failure. viscous_step: explicit (dt <= 0.0625 h^2/nu) or implicit (the backward-Euler "
-      "viscous step, sph/implicit_viscosity.h; dt from the acoustic CFL and contact "
-      "limits). contact_step: explicit (dt <= 0.2 sqrt(m/2k)) or implicit (the contact force "
-      "linearised in the body update, Contact/implicit; no contact limit on dt).");
   std::cerr << "wrote " << options.results_directory << "/chain-stability.{csv,md}\n";
   return 0;
 }
