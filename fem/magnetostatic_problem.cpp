@@ -332,8 +332,22 @@ struct MagnetostaticSolver::Impl {
                     AssemblyScratch(mapping, fe, quadrature, face_quadrature), AssemblyCopy());
   }
 
+  bool amg_rebuilt = false; // in the last solve_linear_system(): options.stale_amg_iterations
+
+  void build_amg() {
+    amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+    data.elliptic = true;
+    data.higher_order_elements = fe.degree > 1;
+    data.smoother_sweeps = 2;
+    data.aggregation_threshold = 0.02;
+    amg->initialize(matrix, data);
+  }
+
+  /// Throws SolverControl::NoConvergence if CG fails with a fresh AMG hierarchy.
   unsigned int solve_linear_system() {
     unsigned int iterations = 0;
+    amg_rebuilt = false;
     substage_timer.restart();
     if (options.linear_solver == "direct") {
       SparseDirectUMFPACK direct;
@@ -343,22 +357,33 @@ struct MagnetostaticSolver::Impl {
       substage("solve: substitute");
     } else {
       ensure_mpi_initialized();
-      // on a moved (reused) mesh the previous AMG hierarchy still preconditions well, and
-      // the previous solution is the initial guess
-      if (!amg) {
-        amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-        TrilinosWrappers::PreconditionAMG::AdditionalData data;
-        data.elliptic = true;
-        data.higher_order_elements = fe.degree > 1;
-        data.smoother_sweeps = 2;
-        data.aggregation_threshold = 0.02;
-        amg->initialize(matrix, data);
-      }
+      // on a moved (reused) mesh the previous AMG hierarchy usually still preconditions
+      // well, and the previous solution is the initial guess
+      const bool stale = amg != nullptr;
+      if (!amg)
+        build_amg();
       substage("solve: amg setup");
-      SolverControl control(10000, options.solver_tolerance * rhs.l2_norm());
-      SolverCG<Vector<double>> cg(control);
-      cg.solve(matrix, solution, rhs, *amg);
-      iterations = control.last_step();
+      const double tolerance = options.solver_tolerance * rhs.l2_norm();
+      const Vector<double> first_guess = solution;
+      try {
+        SolverControl control(stale ? options.stale_amg_iterations : 10000, tolerance);
+        SolverCG<Vector<double>> cg(control);
+        cg.solve(matrix, solution, rhs, *amg);
+        iterations = control.last_step();
+      } catch (const SolverControl::NoConvergence& stalled) {
+        if (!stale)
+          throw;
+        iterations = stalled.last_step;
+        substage("solve: cg");
+        build_amg();
+        amg_rebuilt = true;
+        substage("solve: amg setup");
+        solution = first_guess;
+        SolverControl control(10000, tolerance);
+        SolverCG<Vector<double>> cg(control);
+        cg.solve(matrix, solution, rhs, *amg);
+        iterations += control.last_step();
+      }
       substage("solve: cg");
     }
     constraints.distribute(solution);
@@ -575,7 +600,7 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
   } else {
     result.mesh_decision = "generated";
   }
-  if (!reuse) {
+  auto generate_mesh = [&]() {
     s.dof_handler.clear();
     s.mesh = generate_fitted_mesh(moved, s.options, s.tria);
     for (const auto& [stage, seconds] : s.mesh.stage_times)
@@ -598,62 +623,88 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
       s.tria.add_periodicity(pairs);
       s.substage("mesh: periodicity");
     }
+  };
+  auto solve_on_mesh = [&](const bool reused) {
+    const unsigned int cycles = reused ? 0 : s.options.refinement_cycles;
+    for (unsigned int cycle = 0; cycle <= cycles; ++cycle) {
+      CycleStats stats;
+      stats.cycle = cycle;
+      if (cycle > 0) {
+        timer.restart();
+        const Vector<float> eta =
+            flux_jump_estimate(s.mapping, s.dof_handler, s.solution, s.mu_relative);
+        GridRefinement::refine_and_coarsen_fixed_fraction(s.tria, eta, s.options.refine_fraction,
+                                                          0.0);
+        s.tria.execute_coarsening_and_refinement();
+        result.wall_times["estimate+refine"] += timer.wall_time();
+      }
+      timer.restart();
+      s.update_mapping(); // the mesh was generated, moved or refined
+      result.wall_times["mapping"] += timer.wall_time();
+      timer.restart();
+      if (cycle > 0 || !reused || s.dof_handler.n_dofs() == 0)
+        s.setup_system();
+      result.wall_times["setup"] += timer.wall_time();
+      timer.restart();
+      s.assemble_system();
+      result.wall_times["assemble"] += timer.wall_time();
+      if (s.options.linear_solver != "direct") {
+        timer.restart();
+        ensure_mpi_initialized(); // once per process (Trilinos needs MPI)
+        result.wall_times["mpi start"] += timer.wall_time();
+      }
+      timer.restart();
+      stats.cg_iterations = s.solve_linear_system();
+      result.wall_times["solve"] += timer.wall_time();
+      if (s.amg_rebuilt)
+        result.mesh_decision += "; AMG rebuilt (CG stalled with the moved mesh's old hierarchy)";
+      timer.restart();
+      dealii::Tensor<1, 2> applied_field; // H0 along y (both geometries)
+      applied_field[1] = s.problem.applied_field;
+      const ForceIntegrals forces =
+          maxwell_stress_forces(s.mapping, s.dof_handler, s.solution, s.cutoff(), s.problem.mu0,
+                                centers.size(), applied_field);
+      result.wall_times["forces"] += timer.wall_time();
+      stats.cells = s.tria.n_active_cells();
+      stats.dofs = s.dof_handler.n_dofs();
+      stats.force_difference = force_difference(forces.volume, forces.surface);
+      result.volume_loads = forces.volume;
+      result.surface_loads = forces.surface;
+      result.cg_iterations += stats.cg_iterations;
+      if (s.options.verbose)
+        std::cerr << "fe: cycle " << cycle << ": " << stats.cells << " cells, " << stats.dofs
+                  << " dofs, " << stats.cg_iterations
+                  << " CG iterations, |F_vol - F_surf|/|F| = " << stats.force_difference << "\n";
+      result.cycles.push_back(stats);
+    }
+  };
+  if (!reuse)
+    generate_mesh();
+  result.wall_times[reuse ? "mesh move" : "mesh generation"] = timer.wall_time();
+  try {
+    solve_on_mesh(reuse);
+  } catch (const SolverControl::NoConvergence& failure) {
+    // CG failed on the moved mesh even with a rebuilt AMG hierarchy (cells squeezed by
+    // closing gaps): make a new mesh and solve again, once.
+    if (!reuse)
+      throw;
+    std::ostringstream why;
+    why.precision(3);
+    why << "; CG failed on it (residual " << failure.last_residual << " after " << failure.last_step
+        << " iterations): regenerated";
+    result.mesh_decision += why.str();
+    result.cycles.clear();
+    result.cg_iterations = 0;
+    reuse = false;
+    timer.restart();
+    generate_mesh();
+    result.wall_times["mesh generation"] += timer.wall_time();
+    solve_on_mesh(false);
   }
   result.remeshed = !reuse;
-  result.wall_times[reuse ? "mesh move" : "mesh generation"] = timer.wall_time();
   result.periodic_cut = s.mesh.periodic_cut;
   result.periodic_cut_slope = s.mesh.periodic_cut_slope;
 
-  const unsigned int cycles = reuse ? 0 : s.options.refinement_cycles;
-  for (unsigned int cycle = 0; cycle <= cycles; ++cycle) {
-    CycleStats stats;
-    stats.cycle = cycle;
-    if (cycle > 0) {
-      timer.restart();
-      const Vector<float> eta =
-          flux_jump_estimate(s.mapping, s.dof_handler, s.solution, s.mu_relative);
-      GridRefinement::refine_and_coarsen_fixed_fraction(s.tria, eta, s.options.refine_fraction,
-                                                        0.0);
-      s.tria.execute_coarsening_and_refinement();
-      result.wall_times["estimate+refine"] += timer.wall_time();
-    }
-    timer.restart();
-    s.update_mapping(); // the mesh was generated, moved or refined
-    result.wall_times["mapping"] += timer.wall_time();
-    timer.restart();
-    if (cycle > 0 || !reuse || s.dof_handler.n_dofs() == 0)
-      s.setup_system();
-    result.wall_times["setup"] += timer.wall_time();
-    timer.restart();
-    s.assemble_system();
-    result.wall_times["assemble"] += timer.wall_time();
-    if (s.options.linear_solver != "direct") {
-      timer.restart();
-      ensure_mpi_initialized(); // once per process (Trilinos needs MPI)
-      result.wall_times["mpi start"] += timer.wall_time();
-    }
-    timer.restart();
-    stats.cg_iterations = s.solve_linear_system();
-    result.wall_times["solve"] += timer.wall_time();
-    timer.restart();
-    dealii::Tensor<1, 2> applied_field; // H0 along y (both geometries)
-    applied_field[1] = s.problem.applied_field;
-    const ForceIntegrals forces =
-        maxwell_stress_forces(s.mapping, s.dof_handler, s.solution, s.cutoff(), s.problem.mu0,
-                              centers.size(), applied_field);
-    result.wall_times["forces"] += timer.wall_time();
-    stats.cells = s.tria.n_active_cells();
-    stats.dofs = s.dof_handler.n_dofs();
-    stats.force_difference = force_difference(forces.volume, forces.surface);
-    result.volume_loads = forces.volume;
-    result.surface_loads = forces.surface;
-    result.cg_iterations += stats.cg_iterations;
-    if (s.options.verbose)
-      std::cerr << "fe: cycle " << cycle << ": " << stats.cells << " cells, " << stats.dofs
-                << " dofs, " << stats.cg_iterations
-                << " CG iterations, |F_vol - F_surf|/|F| = " << stats.force_difference << "\n";
-    result.cycles.push_back(stats);
-  }
   result.dofs = s.dof_handler.n_dofs();
   result.cells = s.tria.n_active_cells();
   result.force_difference = result.cycles.back().force_difference;

@@ -69,6 +69,11 @@ struct FEOptions {
   std::vector<std::array<double, 2>> field_points;   // H is sampled there (results)
   double reuse_strain = 0.2; // mesh reuse: max relative change of a gap since generation
   bool reuse_mesh = true;
+  // CG on a moved mesh starts with the AMG hierarchy of the earlier matrix, which may no
+  // longer precondition well once gaps have narrowed: after this many iterations (a fresh
+  // hierarchy needs 15-25 for the chains here) it is rebuilt and CG restarted; if that fails
+  // too, the mesh is regenerated
+  unsigned int stale_amg_iterations = 500;
   bool force_slanted_cut = false; // channel: slanted periodic cut even if a vertical one fits
 };
 

@@ -106,7 +106,8 @@ void ImplicitViscousStep::ghost_linear_part(const ParticleArrays& p, const std::
 }
 
 void ImplicitViscousStep::apply_matrix(const ParticleArrays& p, const std::vector<double>& u,
-                                       std::vector<double>& out) {
+                                       std::vector<double>& out, double mass_scale,
+                                       double viscous_scale) {
   // u, out: both velocity components interleaved, u[2 i] (x) and u[2 i + 1] (y)
   const std::size_t n = p.size();
   const bool parallel = n >= parallel_threshold;
@@ -128,9 +129,9 @@ void ImplicitViscousStep::apply_matrix(const ParticleArrays& p, const std::vecto
       sum_x += c[s] * other[0];
       sum_y += c[s] * other[1];
     }
-    const double diagonal = p.mass[i] * inverse_kick_ + row;
-    out[2 * i] = diagonal * u[2 * i] - sum_x;
-    out[2 * i + 1] = diagonal * u[2 * i + 1] - sum_y;
+    const double mass = mass_scale * p.mass[i] * inverse_kick_;
+    out[2 * i] = mass * u[2 * i] + viscous_scale * (row * u[2 * i] - sum_x);
+    out[2 * i + 1] = mass * u[2 * i + 1] + viscous_scale * (row * u[2 * i + 1] - sum_y);
   }
 }
 
@@ -153,7 +154,7 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
     }
     return Pair{{sum_x, sum_y}};
   };
-  apply_matrix(p, u, t_);
+  apply_matrix(p, u, t_, 1.0, theta_);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t k = 0; k < 2 * n; ++k) {
     r_[k] = p.is_fluid(k / 2) ? b[k] - t_[k] : 0.0;
@@ -197,7 +198,7 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
       p_[k] = done[c] ? 0.0 : r_[k] + beta[c] * (p_[k] - omega[c] * v_[k]);
       y_[k] = p_[k] / diagonal_[k / 2];
     }
-    apply_matrix(p, y_, v_);
+    apply_matrix(p, y_, v_, 1.0, theta_);
     const Pair r0v = dot(r0_, v_);
     for (int c = 0; c < 2; ++c)
       alpha[c] = done[c] || r0v[c] == 0 ? 0.0 : rho[c] / r0v[c];
@@ -211,7 +212,7 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
     bool half[2]; // converged at the half step: u += alpha y only
     for (int c = 0; c < 2; ++c)
       half[c] = !done[c] && s2[c] <= target[c];
-    apply_matrix(p, z_, t_);
+    apply_matrix(p, z_, t_, 1.0, theta_);
     const Pair tt = dot(t_, t_), ts = dot(t_, s_);
     for (int c = 0; c < 2; ++c)
       omega[c] = done[c] || half[c] || !(tt[c] > 0) ? 0.0 : ts[c] / tt[c];
@@ -238,7 +239,7 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
 template <typename Kernel>
 ImplicitViscousSummary
 ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
-                           const ViscousModel& viscous, double kick,
+                           const ViscousModel& viscous, double kick, double theta,
                            const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
                            double tolerance, unsigned int max_iterations) {
   const std::size_t n = p.size();
@@ -261,6 +262,7 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
     stride_ *= 2; // a particle with more neighbours than slots: rare, once
   }
   inverse_kick_ = 1.0 / kick;
+  theta_ = theta;
   const std::size_t stride = stride_;
 
   // The ghosts' rigid part g_j = w_j + sum_f beta_jf v_f^n (w_j: wall_boundary.cpp at v^n).
@@ -279,6 +281,17 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
     }
     ghost_x_[j] = gx;
     ghost_y_[j] = gy;
+  }
+  // The old velocity's viscous part V(v^{n-1/2}) (in t_), for theta < 1.
+  const bool old_part = theta < 1.0;
+  if (old_part) {
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool fluid = p.is_fluid(i);
+      r_[2 * i] = fluid ? p.vx[i] : 0.0;
+      r_[2 * i + 1] = fluid ? p.vy[i] : 0.0;
+    }
+    apply_matrix(p, r_, t_, 0.0, 1.0);
   }
   // Right-hand side, first guess, the Jacobi diagonal.
   double max_rate = 0;
@@ -308,7 +321,11 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
           break;
         }
     }
-    diagonal_[i] += m_over_k + ghost_share;
+    diagonal_[i] = m_over_k + theta * (diagonal_[i] + ghost_share);
+    if (old_part) {
+      bx -= (1.0 - theta) * t_[2 * i];
+      by -= (1.0 - theta) * t_[2 * i + 1];
+    }
     b_[2 * i] = bx;
     b_[2 * i + 1] = by;
     // first guess v^{n-1/2} + dt a^{n-1} = 2 v^n - v^{n-1/2} (the last step's acceleration)
@@ -321,7 +338,16 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
   summary.iterations =
       solve(p, b_, u_, tolerance, max_iterations, summary.relative_residual, summary.converged);
 
-  // Ghost velocities at u, then the viscous accelerations and body loads from the pair terms.
+  // ubar = theta u + (1 - theta) v^{n-1/2}, its ghost velocities, then the viscous
+  // accelerations and body loads from the pair terms at ubar.
+  if (old_part) {
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.is_fluid(i)) {
+        u_[2 * i] = theta * u_[2 * i] + (1.0 - theta) * p.vx[i];
+        u_[2 * i + 1] = theta * u_[2 * i + 1] + (1.0 - theta) * p.vy[i];
+      }
+  }
   ghost_linear_part(p, u_, ghost_work_);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t j = 0; j < n; ++j)
@@ -389,7 +415,7 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
 
 #define MAGCHAIN_INSTANTIATE(K)                                                                    \
   template ImplicitViscousSummary ImplicitViscousStep::apply<K>(                                   \
-      ParticleArrays&, const CellList&, const K&, const ViscousModel&, double,                     \
+      ParticleArrays&, const CellList&, const K&, const ViscousModel&, double, double,             \
       const std::vector<RigidMotion>&, std::vector<BodyLoad>&, double, unsigned int);
 MAGCHAIN_INSTANTIATE(WendlandC2)
 MAGCHAIN_INSTANTIATE(QuinticSpline)

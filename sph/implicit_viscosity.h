@@ -1,14 +1,23 @@
-// Backward-Euler viscous step (optional, SPH/viscous step = implicit).
+// Implicit viscous step (optional): the theta method, SPH/viscous step = implicit (backward
+// Euler, theta = 1) or crank-nicolson (theta = 1/2).
 //
 // The explicit step needs dt <= f h^2 / nu (f = 0.125, 0.0625 beside narrow gaps), which at
 // the Table 1 resolutions is 7 to 20 times below the acoustic CFL limit. Here the Morris
-// viscous term (fluid_forces.h) of every fluid particle i is taken at the new half-step
-// velocity u = v^{n+1/2}, the other rates at t_n as before:
-//   m_i (u_i - v_i^{n-1/2}) / k = m_i a_rest,i + sum_j c_ij (u_j - u_i),     k = dt
-//   (k = dt/2 in the first, half, kick),
+// viscous term (fluid_forces.h) of every fluid particle i is taken at the theta-weighted
+// velocity ubar = theta u + (1 - theta) v^{n-1/2} of the new half-step velocity u = v^{n+1/2}
+// and the old one, the other rates at t_n as before:
+//   m_i (u_i - v_i^{n-1/2}) / k = m_i a_rest,i + sum_j c_ij (ubar_j - ubar_i),     k = dt
+//   (k = dt/2 in the first, half, kick).
+// Leap-frog evaluates the explicit viscous term at v^n; theta = 1/2 replaces v^n by the mean
+// of v^{n-1/2} and v^{n+1/2}, an O(dt^2) change, so the step stays second order in time
+// (theta = 1: first order, error O(dt) in every transient and in a flow whose particles
+// accelerate along their paths, as past the cylinders of a chain). Both are A-stable; theta =
+// 1 also damps the stiffest modes (amplification -> 0 as dt c/m -> infinity), theta = 1/2
+// keeps them at |amplification| < 1 but close to 1 for dt far beyond the explicit limit.
+// The pair coefficient is
 //   c_ij = -V_i V_j 2 eta G_ij (1/K_i + 1/K_j)/2 >= 0,  G_ij = r_ij.grad_i W_ij/(r_ij^2 + 0.01 h^2)
 // (1/K_i towards a boundary particle, as in the explicit form). For a boundary neighbour j,
-// u_j is its no-slip ghost velocity (wall_boundary.cpp) taken at u as well,
+// u_j is its no-slip ghost velocity (wall_boundary.cpp) taken at the same velocity,
 //   w_j(u) = g_j - sum_f beta_jf u_f,   beta_jf = W_jf / sum_f' W_jf'   (Shepard weights),
 // with g_j the body's rigid-velocity part: held at t_n, a ghost that mirrors an oscillating
 // fluid velocity (the leap-frog prediction doubles it) drives particles in narrow gaps,
@@ -16,14 +25,16 @@
 // dt = 7 times the explicit limit). The linear system
 //   (m_i / k + sum_j c_ij) u_i - sum_{j fluid} c_ij u_j + sum_{j boundary} c_ij sum_f beta_jf u_f
 //       = m_i / k (v_i^{n-1/2} + k a_rest,i) + sum_{j boundary} c_ij g_j
-// is strictly diagonally dominant (each row's diagonal exceeds the sum of its off-diagonal
-// magnitudes by m_i/k + 2 sum_j c_ij beta_ji) but not symmetric; it is solved matrix-free
-// with Jacobi-preconditioned BiCGSTAB, both velocity components in one pass. The viscous
-// acceleration is then evaluated from the pair terms at u and w(u), so that the fluid pairs
-// conserve momentum and the body loads are the exact reaction of the fluid-boundary pairs
-// whatever the solver tolerance; each fluid particle's v^{n+1/2} is u up to the residual.
-// The torque takes the pair midpoint as the lever (fluid_forces.h). A steady state is the
-// same as the explicit scheme's: only transients differ, by O(k).
+// (c_ij scaled by theta on the left, the old-velocity part (1 - theta) sum_j c_ij (w_j(v) -
+// v_i) added on the right) is strictly diagonally dominant (each row's diagonal exceeds the
+// sum of its off-diagonal magnitudes by m_i/k + 2 theta sum_j c_ij beta_ji) but not symmetric; it
+// is solved matrix-free with Jacobi-preconditioned BiCGSTAB, both velocity components in one pass.
+// The viscous acceleration is then evaluated from the pair terms at ubar and w(ubar), so that the
+// fluid pairs conserve momentum and the body loads are the exact reaction of the fluid-boundary
+// pairs whatever the solver tolerance; each fluid particle's v^{n+1/2} is u up to the residual. The
+// old-velocity ghosts w(v^{n-1/2}) use the body velocity g_j at t_n, like the new ones. The torque
+// takes the pair midpoint as the lever (fluid_forces.h). A steady state is the same as the explicit
+// scheme's: only transients differ, by O(k) (theta = 1) or O(k^2) (theta = 1/2).
 #pragma once
 
 #include "cell_list.h"
@@ -51,12 +62,13 @@ public:
   /// viscous loads to `loads`. Uses p.vx, p.vy (v^{n-1/2}), p.velocity_x/y (v^n, first
   /// guess), p.viscous_vx/vy (boundary: ghost velocities), p.current_volume and
   /// p.inverse_viscous_moment. `kick` is the step that advance() will apply to v. The
-  /// boundary particles' viscous_vx/vy become the ghost velocities w(u).
+  /// boundary particles' viscous_vx/vy become the ghost velocities w(ubar). `theta` in
+  /// [1/2, 1]: 1 backward Euler, 1/2 Crank-Nicolson.
   template <typename Kernel>
   ImplicitViscousSummary
   apply(ParticleArrays& p, const CellList& cells, const Kernel& kernel, const ViscousModel& viscous,
-        double kick, const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
-        double tolerance, unsigned int max_iterations = 1000);
+        double kick, double theta, const std::vector<RigidMotion>& motions,
+        std::vector<BodyLoad>& loads, double tolerance, unsigned int max_iterations = 1000);
 
 private:
   template <typename Kernel>
@@ -65,9 +77,11 @@ private:
   // out[2 j], out[2 j + 1] = -sum_f beta_jf u_f for every boundary particle j (u interleaved)
   void ghost_linear_part(const ParticleArrays& p, const std::vector<double>& u,
                          std::vector<double>& out) const;
-  // out = A u for both velocity components (interleaved; boundary entries 0)
-  void apply_matrix(const ParticleArrays& p, const std::vector<double>& u,
-                    std::vector<double>& out);
+  // out = (m/k) u + scale V(u) for both velocity components (interleaved; boundary entries
+  // 0), V(u)_i = sum_j c_ij (u_i - u_j) with a boundary j's u_j its ghosts' linear part; A u
+  // with scale = theta
+  void apply_matrix(const ParticleArrays& p, const std::vector<double>& u, std::vector<double>& out,
+                    double mass_scale, double viscous_scale);
   // BiCGSTAB for A u = b (both components), u holding the first guess; returns the iterations
   unsigned int solve(const ParticleArrays& p, const std::vector<double>& b, std::vector<double>& u,
                      double tolerance, unsigned int max_iterations, double& relative_residual,
@@ -77,9 +91,10 @@ private:
   // boundary particle's fluid neighbours with beta_jf.
   std::size_t stride_ = 48;
   double inverse_kick_ = 0;
+  double theta_ = 1;
   std::vector<std::uint32_t> count_, column_;
   std::vector<double> coefficient_;
-  std::vector<double> diagonal_;          // m_i / k + sum_j c_ij + sum_j c_ij beta_ji
+  std::vector<double> diagonal_;          // m_i / k + theta (sum_j c_ij + sum_j c_ij beta_ji)
   std::vector<double> coupling_sum_;      // sum_j c_ij (boundary pairs twice), for the rate
   std::vector<double> ghost_x_, ghost_y_; // g_j of the boundary particles
   // two entries per particle (x, y interleaved): the ghosts' linear part in apply_matrix,

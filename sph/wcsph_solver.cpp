@@ -106,8 +106,9 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
                                     fluid_.body_force_y, motions, loads_, load_scratch_, transport);
   if (implicit && rates_.finite) {
     const double kick = first_step_ ? 0.5 * planned_dt_ : planned_dt_;
-    implicit_summary_ = implicit_viscosity_.apply(p, cells_, kernel, viscous, kick, motions, loads_,
-                                                  fluid_.implicit_viscous_tolerance);
+    implicit_summary_ =
+        implicit_viscosity_.apply(p, cells_, kernel, viscous, kick, fluid_.implicit_viscous_theta,
+                                  motions, loads_, fluid_.implicit_viscous_tolerance);
     rates_.max_viscous_rate = implicit_summary_.max_viscous_rate;
     rates_.max_acceleration = implicit_summary_.max_acceleration;
     rates_.finite = std::isfinite(implicit_summary_.max_acceleration);

@@ -34,8 +34,9 @@ struct FluidModel {
   double transport_pressure = 0;             // p_t [Pa] of the transport velocity; 0 = off
   double body_force_x = 0, body_force_y = 0; // g [m/s^2]
   bool corrected_viscosity = true;           // second-moment corrected Morris operator
-  bool implicit_viscosity = false;           // backward-Euler viscous step (implicit_viscosity.h)
-  double implicit_viscous_tolerance = 1e-8;  // CG relative residual
+  bool implicit_viscosity = false;           // implicit viscous step (implicit_viscosity.h)
+  double implicit_viscous_theta = 1;         // its theta: 1 backward Euler, 1/2 Crank-Nicolson
+  double implicit_viscous_tolerance = 1e-8;  // BiCGSTAB relative residual
 };
 
 struct SolverGeometry {

@@ -98,6 +98,7 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
                                flow.transport_speed_of_sound * flow.transport_speed_of_sound;
   fluid.corrected_viscosity = scene.sph.corrected_viscosity;
   fluid.implicit_viscosity = scene.sph.implicit_viscosity;
+  fluid.implicit_viscous_theta = scene.sph.implicit_viscous_theta;
   fluid.implicit_viscous_tolerance = scene.sph.implicit_viscous_tolerance;
   fluid.body_force_x = scene.flow.body_force;
   sph::SolverGeometry geometry;

@@ -257,7 +257,9 @@ Scene parse_scene(ParameterHandler& prm) {
           ? 0.125
           : quantity(prm, "SPH", "viscous time step factor", Dimension::dimensionless);
   scene.sph.corrected_viscosity = prm.get("viscous operator") == "corrected morris";
-  scene.sph.implicit_viscosity = prm.get("viscous step") == "implicit";
+  const std::string viscous_step = prm.get("viscous step");
+  scene.sph.implicit_viscosity = viscous_step != "explicit";
+  scene.sph.implicit_viscous_theta = viscous_step == "crank-nicolson" ? 0.5 : 1.0;
   scene.sph.implicit_viscous_tolerance =
       quantity(prm, "SPH", "implicit viscous tolerance", Dimension::dimensionless);
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
@@ -602,11 +604,12 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.declare_entry("viscous operator", "corrected morris", Selection("corrected morris|morris"),
                     "morris: Morris et al. (1997); corrected morris: scaled by the discrete "
                     "second moment of the kernel (exact flux for linear velocity fields)");
-  prm.declare_entry("viscous step", "explicit", Selection("explicit|implicit"),
+  prm.declare_entry("viscous step", "explicit", Selection("explicit|implicit|crank-nicolson"),
                     "explicit: the viscous term at t_n, dt <= viscous time step factor h^2/nu; "
-                    "implicit: backward Euler at the new velocity (conjugate gradients each "
-                    "step), dt from the acoustic CFL and contact limits only "
-                    "(sph/implicit_viscosity.h)");
+                    "implicit: backward Euler at the new velocity (first order in time); "
+                    "crank-nicolson: at the mean of the old and new velocities (second order); "
+                    "both solve a linear system each step (BiCGSTAB) and take dt from the "
+                    "acoustic CFL and contact limits only (sph/implicit_viscosity.h)");
   prm.declare_entry("implicit viscous tolerance", "1e-8", Anything(),
                     "Relative residual |r|/|b| at which the implicit viscous solve stops");
   prm.declare_entry("threads", "0", Anything(),

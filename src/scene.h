@@ -102,9 +102,15 @@ struct SPHSettings {
   double cfl_number = 0.25;
   double viscous_time_step_factor = 0.125;  // dt <= factor h^2 / nu
   bool corrected_viscosity = true;          // second-moment corrected Morris operator
-  bool implicit_viscosity = false;          // backward-Euler viscous step (implicit_viscosity.h)
-  double implicit_viscous_tolerance = 1e-8; // CG: |r| <= tolerance |b|
+  bool implicit_viscosity = false;          // implicit viscous step (implicit_viscosity.h)
+  double implicit_viscous_theta = 1.0;      // 1: backward Euler, 1/2: Crank-Nicolson
+  double implicit_viscous_tolerance = 1e-8; // BiCGSTAB: |r| <= tolerance |b|
   int threads = 0;                          // 0 = all cores
+  /// SPH/viscous step as written in the case file: explicit | implicit | crank-nicolson
+  std::string viscous_step() const {
+    return !implicit_viscosity ? "explicit"
+                               : (implicit_viscous_theta < 1.0 ? "crank-nicolson" : "implicit");
+  }
 };
 
 struct TimeSettings {

@@ -681,7 +681,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   summary.set("steps", result.steps).set("simulated_time", t_final);
   summary.set("viscous_number_initial", result.viscous_number_initial)
       .set("viscous_number_max", result.viscous_number_max)
-      .set("viscous_step", scene.sph.implicit_viscosity ? "implicit" : "explicit")
+      .set("viscous_step", scene.sph.viscous_step())
       .set("density_variation_max", result.density_variation_max);
   if (scene.sph.implicit_viscosity) {
     JsonObject implicit;

@@ -137,6 +137,27 @@ TEST(NewtonianSAOS, ImplicitViscousStepMatchesExactSolutionAtLargerSteps) {
   }
 }
 
+TEST(NewtonianSAOS, CrankNicolsonViscousStepKeepsTheExplicitStepsSecondOrderAccuracy) {
+  // The explicit (leap-frog) step is second order in time; backward Euler is first order, so
+  // at the acoustic CFL step (5.9x the explicit step at Re = 0.5, 1.1x at Re = 5) it shifts
+  // Psi by -0.046 deg at Re = 0.5 and -0.375 deg at Re = 5 from the explicit step's value.
+  // The trapezoidal (Crank-Nicolson) step at the same dt stays within 0.001 deg and 1.2e-4
+  // in |G*| of the explicit step (asserted: 0.01 deg, 5e-4), its own time error being
+  // O(dt^2).
+  for (double re : {0.5, 5.0}) {
+    const auto explicit_step = coarse_saos(re, 20);
+    const auto backward_euler = coarse_saos(re, 20, "SPH/viscous step=implicit");
+    const auto trapezoidal = coarse_saos(re, 20, "SPH/viscous step=crank-nicolson");
+    ASSERT_TRUE(explicit_step.completed && backward_euler.completed && trapezoidal.completed);
+    EXPECT_EQ(trapezoidal.time_step, backward_euler.time_step);
+    const double psi = explicit_step.rheology.phase_angle_deg;
+    const double modulus = explicit_step.rheology.modulus;
+    EXPECT_GT(std::abs(backward_euler.rheology.phase_angle_deg - psi), 0.03) << "Re = " << re;
+    EXPECT_NEAR(trapezoidal.rheology.phase_angle_deg, psi, 0.01) << "Re = " << re;
+    EXPECT_NEAR(trapezoidal.rheology.modulus / modulus, 1.0, 5e-4) << "Re = " << re;
+  }
+}
+
 TEST(NewtonianSAOS, UncorrectedMorrisViscosityIsTooLow) {
   // The lattice second moment at h = 1.3 dp lowers the plain Morris viscosity by ~4 %,
   // which the steady wall stress shows directly (the corrected operator is within 1 %).

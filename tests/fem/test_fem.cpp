@@ -200,6 +200,37 @@ TEST(FEMeshReuse, MovedMeshAgreesWithFreshMesh) {
   EXPECT_TRUE(regenerated.remeshed) << regenerated.mesh_decision;
 }
 
+// CG on a moved mesh with the old AMG hierarchy: when it stalls (forced here after one
+// iteration) the hierarchy is rebuilt and CG restarted, with the same solution.
+TEST(FEMeshReuse, StalledSolveOnMovedMeshRebuildsTheAMGHierarchy) {
+  ProblemDescription p;
+  p.geometry = Geometry::channel;
+  p.length = 8;
+  p.height = 16;
+  p.radius = a;
+  p.centers = {{{4.0, 6.9}}, {{4.0, 9.1}}};
+  p.susceptibility = {1.0};
+  p.applied_field = 1;
+  p.mu0 = mu0;
+  const std::vector<std::array<double, 2>> moved = {{{4.01, 6.9}}, {{3.995, 9.105}}};
+  FEOptions impatient = coarse();
+  impatient.stale_amg_iterations = 1;
+  MagnetostaticSolver patient_solver(p, coarse()), impatient_solver(p, impatient);
+  patient_solver.solve(p.centers);
+  impatient_solver.solve(p.centers);
+  const auto patient = patient_solver.solve(moved);
+  const auto rebuilt = impatient_solver.solve(moved);
+  EXPECT_EQ(patient.mesh_decision.find("AMG rebuilt"), std::string::npos) << patient.mesh_decision;
+  EXPECT_NE(rebuilt.mesh_decision.find("AMG rebuilt"), std::string::npos) << rebuilt.mesh_decision;
+  EXPECT_FALSE(rebuilt.remeshed);
+  EXPECT_EQ(rebuilt.dofs, patient.dofs);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double scale = std::hypot(patient.loads[i].force_x, patient.loads[i].force_y);
+    EXPECT_NEAR(rebuilt.loads[i].force_x, patient.loads[i].force_x, 1e-7 * scale);
+    EXPECT_NEAR(rebuilt.loads[i].force_y, patient.loads[i].force_y, 1e-7 * scale);
+  }
+}
+
 TEST(FEInput, BadInputIsRejected) {
   EXPECT_THROW(solve_magnetostatics(free_space({{{0, 0}}, {{1.9, 0}}}, 1), coarse()),
                FEInputError); // overlap

@@ -17,17 +17,18 @@ namespace {
 
 struct NewtonianCase {
   double reynolds;
-  int cells_across;                // H/dp
-  bool implicit_viscosity = false; // SPH/viscous step = implicit
+  int cells_across;                      // H/dp
+  std::string viscous_step = "explicit"; // SPH/viscous step
 };
 
 int run_newtonian(const StudyOptions& options) {
   std::vector<NewtonianCase> cases;
   if (options.quick) {
     cases = {{5e-4, 10}, {0.05, 20}, {0.5, 20}, {0.5, 40}, {5, 20}, {5, 40}};
-    // the backward-Euler viscous step: dt from the acoustic CFL limit alone
-    for (auto [re, n] : {std::pair{5e-4, 10}, {5e-4, 20}, {0.05, 20}, {0.5, 20}, {5.0, 20}})
-      cases.push_back({re, n, true});
+    // the implicit viscous steps: dt from the acoustic CFL limit alone
+    for (const char* step : {"implicit", "crank-nicolson"})
+      for (auto [re, n] : {std::pair{5e-4, 10}, {5e-4, 20}, {0.05, 20}, {0.5, 20}, {5.0, 20}})
+        cases.push_back({re, n, step});
   } else {
     // Re = 5e-4 costs (H/dp)^2 / Re steps per period with the explicit viscous step:
     // 4 M steps per period at H/dp = 20, so it stops there.
@@ -35,11 +36,13 @@ int run_newtonian(const StudyOptions& options) {
     for (double re : {0.05, 0.5, 5.0})
       for (int n : {25, 50, 100})
         cases.push_back({re, n});
-    for (int n : {10, 20, 40})
-      cases.push_back({5e-4, n, true});
-    for (double re : {0.05, 0.5, 5.0})
-      for (int n : {25, 50, 100})
-        cases.push_back({re, n, true});
+    for (const char* step : {"implicit", "crank-nicolson"}) {
+      for (int n : {10, 20, 40})
+        cases.push_back({5e-4, n, step});
+      for (double re : {0.05, 0.5, 5.0})
+        for (int n : {25, 50, 100})
+          cases.push_back({re, n, step});
+    }
   }
   const std::string source = "cases/newtonian_saos.prm";
   const double H = 0.025, gdot0 = 0.8, omega = 2 * M_PI, eta = 1e-3;
@@ -59,8 +62,9 @@ int run_newtonian(const StudyOptions& options) {
       "linear shear profile; L = 10 dp (the flow is one-dimensional). Harmonic fit of the mean "
       "wall stress over the last period (2 periods simulated for Re = 5, 1.25 otherwise). "
       "Exact: verification/reference/newtonian_shear.h (Appendix A). viscous_step: explicit, "
-      "dt <= min(0.25 h/(c + U0), 0.125 h^2/nu); implicit, the backward-Euler viscous step "
-      "(sph/implicit_viscosity.h), dt <= 0.25 h/(c + U0) alone.";
+      "dt <= min(0.25 h/(c + U0), 0.125 h^2/nu); implicit, the backward-Euler viscous step, "
+      "crank-nicolson, the trapezoidal one (sph/implicit_viscosity.h), both with "
+      "dt <= 0.25 h/(c + U0) alone.";
 
   run_cases_in_parallel(cases.size(), [&](std::size_t k, std::mutex& mutex) {
     const auto& c = cases[k];
@@ -72,12 +76,10 @@ int run_newtonian(const StudyOptions& options) {
     spacing << dp;
     length << 10 * dp;
     Scene scene = read_scene(
-        source,
-        {"Fluid/Reynolds number=" + ResultsTable::number(c.reynolds, 12),
-         "SPH/particle spacing=" + spacing.str(), "Domain/length=" + length.str(),
-         "Time/periods=" + ResultsTable::number(periods), "Rheology/analysis periods=1",
-         "SPH/threads=1",
-         std::string("SPH/viscous step=") + (c.implicit_viscosity ? "implicit" : "explicit")});
+        source, {"Fluid/Reynolds number=" + ResultsTable::number(c.reynolds, 12),
+                 "SPH/particle spacing=" + spacing.str(), "Domain/length=" + length.str(),
+                 "Time/periods=" + ResultsTable::number(periods), "Rheology/analysis periods=1",
+                 "SPH/threads=1", "SPH/viscous step=" + c.viscous_step});
     RunOptions run_options;
     run_options.write_files = false;
     run_options.print = false;
@@ -95,7 +97,7 @@ int run_newtonian(const StudyOptions& options) {
     }
     rows[k] = {ResultsTable::number(c.reynolds),
                std::to_string(c.cells_across),
-               c.implicit_viscosity ? "implicit" : "explicit",
+               c.viscous_step,
                std::to_string(result.particles),
                std::to_string(result.steps),
                ResultsTable::number(g_norm, 7),
