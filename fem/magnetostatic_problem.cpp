@@ -379,7 +379,9 @@ struct MagnetostaticSolver::Impl {
         amg_rebuilt = true;
         substage("solve: amg setup");
         solution = first_guess;
-        SolverControl control(10000, tolerance);
+        // a moved mesh whose fresh hierarchy still needs this many is degenerate: solve()
+        // then makes a new mesh
+        SolverControl control(std::max(1000u, 2 * options.stale_amg_iterations), tolerance);
         SolverCG<Vector<double>> cg(control);
         cg.solve(matrix, solution, rhs, *amg);
         iterations += control.last_step();

@@ -72,7 +72,7 @@ struct FEOptions {
   // CG on a moved mesh starts with the AMG hierarchy of the earlier matrix, which may no
   // longer precondition well once gaps have narrowed: after this many iterations (a fresh
   // hierarchy needs 15-25 for the chains here) it is rebuilt and CG restarted; if that fails
-  // too, the mesh is regenerated
+  // too (max(1000, 2x this) iterations), the mesh is regenerated
   unsigned int stale_amg_iterations = 500;
   bool force_slanted_cut = false; // channel: slanted periodic cut even if a vertical one fits
 };

@@ -12,7 +12,7 @@ namespace magchain {
 
 namespace {
 
-constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '3'};
+constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '4'};
 
 class Writer {
 public:
@@ -130,6 +130,7 @@ template <typename Archive, typename C> void contents(Archive& a, C& c) {
   a.value(c.magnetic.solves);
   a.value(c.magnetic.requests);
   a.value(c.magnetic.mesh_regenerations);
+  a.value(c.magnetic.amg_rebuilds);
   a.value(c.magnetic.solve_time);
   a.value(c.magnetic.error_indicator);
   a.string(c.magnetic.method);
@@ -166,7 +167,7 @@ Checkpoint read_checkpoint(const std::string& directory) {
   char head[sizeof(magic)];
   in.read(head, sizeof(head));
   if (!in || !std::equal(head, head + sizeof(magic), magic))
-    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 03)");
+    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 04)");
   Checkpoint checkpoint;
   Reader reader(in);
   contents(reader, checkpoint);

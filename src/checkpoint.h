@@ -21,6 +21,7 @@ struct MagneticCouplingState {
   std::vector<std::array<double, 2>> solved_at;
   std::vector<double> loads; // Fx, Fy, Tz per cylinder
   long solves = 0, requests = 0, mesh_regenerations = 0;
+  long amg_rebuilds = 0; // fe: CG stalled on a moved mesh with the old AMG hierarchy
   double solve_time = 0, error_indicator = 0;
   std::string method;
 };

@@ -39,8 +39,14 @@ MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres) {
   omp_set_num_threads(threads);
   solve_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++solves_;
-  if (!report.mesh_decision.empty() && report.mesh_decision.rfind("reused", 0) != 0)
+  // fe: "generated", "regenerated (...)", "reused (...)", the last with "; AMG rebuilt ..."
+  // or "; CG failed on it ...: regenerated" appended (fem/magnetostatic_problem.cpp)
+  const std::string& decision = report.mesh_decision;
+  if (!decision.empty() &&
+      (decision.rfind("reused", 0) != 0 || decision.find("regenerated") != std::string::npos))
     ++mesh_regenerations_;
+  if (decision.find("AMG rebuilt") != std::string::npos)
+    ++amg_rebuilds_;
   loads_ = std::move(report.loads);
   method_ = report.method;
   error_indicator_ = report.error_indicator;
@@ -56,6 +62,7 @@ MagneticCouplingState MagneticCoupling::state() const {
   s.solves = solves_;
   s.requests = requests_;
   s.mesh_regenerations = mesh_regenerations_;
+  s.amg_rebuilds = amg_rebuilds_;
   s.solve_time = solve_time_;
   s.error_indicator = error_indicator_;
   s.method = method_;
@@ -70,6 +77,7 @@ void MagneticCoupling::restore(const MagneticCouplingState& s) {
   solves_ = s.solves;
   requests_ = s.requests;
   mesh_regenerations_ = s.mesh_regenerations;
+  amg_rebuilds_ = s.amg_rebuilds;
   solve_time_ = s.solve_time;
   error_indicator_ = s.error_indicator;
   method_ = s.method;

@@ -28,6 +28,7 @@ public:
   long solves() const { return solves_; }
   long requests() const { return requests_; }
   long mesh_regenerations() const { return mesh_regenerations_; }
+  long amg_rebuilds() const { return amg_rebuilds_; }
   double solve_wall_time() const { return solve_time_; }
   double last_error_indicator() const { return error_indicator_; }
   std::string method() const { return method_; }
@@ -43,7 +44,7 @@ private:
   std::vector<std::array<double, 2>> solved_at_;
   std::vector<std::array<double, 2>> wrapped_;
   std::vector<CylinderLoad> loads_;
-  long solves_ = 0, requests_ = 0, mesh_regenerations_ = 0;
+  long solves_ = 0, requests_ = 0, mesh_regenerations_ = 0, amg_rebuilds_ = 0;
   double solve_time_ = 0, error_indicator_ = 0;
   std::string method_;
 };

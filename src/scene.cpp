@@ -607,7 +607,8 @@ void declare_scene_parameters(ParameterHandler& prm) {
   prm.declare_entry("viscous step", "explicit", Selection("explicit|implicit|crank-nicolson"),
                     "explicit: the viscous term at t_n, dt <= viscous time step factor h^2/nu; "
                     "implicit: backward Euler at the new velocity (first order in time); "
-                    "crank-nicolson: at the mean of the old and new velocities (second order); "
+                    "crank-nicolson: at the mean of the old and new velocities (second order; "
+                    "only without free cylinders, whose gap fluid it leaves ringing); "
                     "both solve a linear system each step (BiCGSTAB) and take dt from the "
                     "acoustic CFL and contact limits only (sph/implicit_viscosity.h)");
   prm.declare_entry("implicit viscous tolerance", "1e-8", Anything(),
@@ -757,6 +758,13 @@ void validate_scene(const Scene& scene) {
   require(s.threads >= 0, "SPH/threads must be >= 0");
   require(s.implicit_viscous_tolerance > 0 && s.implicit_viscous_tolerance < 1e-2,
           "SPH/implicit viscous tolerance must lie in (0, 0.01)");
+  // Crank-Nicolson leaves the stiffest viscous modes undamped (amplification -> -1): the
+  // fluid in a gap beside a free body then rings, and the explicit body update feeds on it
+  // (measured: sigma* of the Table 1 chain without field -12 % at gdot t = 0.3, README).
+  require(!(s.implicit_viscosity && s.implicit_viscous_theta < 1.0 && scene.particles.count() > 0 &&
+            !scene.particles.fixed),
+          "SPH/viscous step = crank-nicolson needs fixed cylinders (Particles/fixed = true) or "
+          "none: with free cylinders use implicit");
   const double dp = scene.particle_spacing();
   if (d.type == DomainType::channel) {
     require(d.height / dp >= 8,

@@ -731,15 +731,16 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     magnetics.set("applied_field", scene.magnetics.applied_field);
     magnetics.set("re_solve_distance", scene.magnetics.resolve_distance);
     magnetics.set("solves", magnetic.solves())
-        .set("mesh_regenerations", magnetic.mesh_regenerations());
+        .set("mesh_regenerations", magnetic.mesh_regenerations())
+        .set("amg_rebuilds", magnetic.amg_rebuilds());
     magnetics.set("solve_wall_time_s", magnetic.solve_wall_time());
     magnetics.set("last_error_indicator", magnetic.last_error_indicator());
     cylinders.set("magnetics", magnetics);
     summary.set("cylinders", cylinders);
     if (options.print && magnetic.active())
       log << "magnetics: " << magnetic.solves() << " solves (" << magnetic.mesh_regenerations()
-          << " new meshes) for " << magnetic.requests() << " steps, " << magnetic.solve_wall_time()
-          << " s\n";
+          << " new meshes, " << magnetic.amg_rebuilds() << " AMG rebuilds) for "
+          << magnetic.requests() << " steps, " << magnetic.solve_wall_time() << " s\n";
   }
   if (scene.flow.mode == FlowMode::saos) {
     const double period = 2.0 * M_PI / scene.flow.angular_frequency;

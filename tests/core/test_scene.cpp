@@ -116,11 +116,18 @@ TEST(Scene, BadInputNamesTheParameter) {
   EXPECT_NE(error_of("", {"Particles/centers=0.02,0.0125"}).find("outside"), std::string::npos);
   EXPECT_NE(error_of("", {"Domain/height=3 Pa"}).find("Domain/height"), std::string::npos);
   EXPECT_NE(error_of("", {"SPH/viscous step=semi"}).find("viscous step"), std::string::npos);
-  EXPECT_NE(error_of("", {"SPH/implicit viscous tolerance=0"})
-                .find("SPH/implicit viscous tolerance"),
+  // Crank-Nicolson: without free cylinders only
+  EXPECT_NE(error_of("", {"Particles/centers=0.005,0.0125", "SPH/viscous step=crank-nicolson"})
+                .find("SPH/viscous step"),
             std::string::npos);
-  EXPECT_NE(error_of("", {"Lubrication/cutoff=-1"}).find("Lubrication/cutoff"),
-            std::string::npos);
+  EXPECT_EQ(error_of("", {"Particles/centers=0.005,0.0125", "Particles/fixed=true",
+                          "SPH/viscous step=crank-nicolson"}),
+            "");
+  EXPECT_EQ(error_of("", {"SPH/viscous step=crank-nicolson"}), "");
+  EXPECT_NE(
+      error_of("", {"SPH/implicit viscous tolerance=0"}).find("SPH/implicit viscous tolerance"),
+      std::string::npos);
+  EXPECT_NE(error_of("", {"Lubrication/cutoff=-1"}).find("Lubrication/cutoff"), std::string::npos);
   EXPECT_NE(error_of("", {"Lubrication/cutoff=0.5", "Lubrication/minimum gap=0.5"})
                 .find("Lubrication/minimum gap"),
             std::string::npos);
