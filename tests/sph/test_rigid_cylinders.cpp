@@ -18,9 +18,11 @@ namespace {
 // and the lattice's cylinders.
 std::unique_ptr<WCSPHSolver> channel_solver(const ChannelLattice& lattice, const LatticeInfo& info,
                                             ParticleArrays particles, double viscosity,
-                                            double speed_of_sound, bool implicit = false) {
+                                            double speed_of_sound, bool implicit = false,
+                                            double theta = 1.0) {
   FluidModel fluid;
   fluid.implicit_viscosity = implicit;
+  fluid.implicit_viscous_theta = theta;
   fluid.rest_density = lattice.rest_density;
   fluid.viscosity = viscosity;
   fluid.speed_of_sound = speed_of_sound;
@@ -206,7 +208,7 @@ struct CylinderChannel {
   double viscosity = 1e-2, rest_density = 1000;
 
   explicit CylinderChannel(bool implicit = false, double fluid_viscosity = 1e-2,
-                           double cylinder_density = 1000)
+                           double cylinder_density = 1000, double theta = 1.0)
       : viscosity(fluid_viscosity) {
     ChannelLattice lattice;
     lattice.length = length;
@@ -217,7 +219,7 @@ struct CylinderChannel {
     lattice.cylinder_centers = {{{0.5 * length, 0.5 * height}}};
     lattice.cylinder_radius = radius;
     solver = channel_solver(lattice, info, build_channel_particles(lattice, info), viscosity, 0.5,
-                            implicit);
+                            implicit, theta);
     dynamics = std::make_unique<RigidCylinderDynamics>(
         std::vector<RigidCylinder>{
             make_cylinder(0.5 * length, 0.5 * height, radius, cylinder_density)},
@@ -288,7 +290,7 @@ TEST(FluidBodyCoupling, LinearMomentumOfFluidAndCylinderChangesOnlyByTheWallImpu
 }
 
 TEST(FluidBodyCoupling, ImplicitViscousStepConservesMomentumAtFiveTimesTheViscousLimit) {
-  // The same launched cylinder with the backward-Euler viscous step (implicit_viscosity.h)
+  // The same launched cylinder with the implicit viscous step (implicit_viscosity.h)
   // at 5 times the explicit limit 0.125 h^2/nu (dt x the viscous operator's diagonal
   // about 3): the momentum of fluid plus cylinder still changes only by the walls' impulse
   // (the fluid pairs and the fluid-body pairs act equally and oppositely at the solved
@@ -296,43 +298,48 @@ TEST(FluidBodyCoupling, ImplicitViscousStepConservesMomentumAtFiveTimesTheViscou
   // Viscosity 5 Pa s: the explicit limit (1.1e-5 s) is 31 times below the CFL one. The
   // cylinder is 100 times denser than the fluid, since its own update stays explicit: a
   // neutrally buoyant one would need dt 2 K a^2 / I < 2 (BodyLoad::viscous_coupling K).
-  CylinderChannel channel(/*implicit=*/true, /*viscosity=*/5.0, /*cylinder_density=*/1e5);
-  auto& cylinder = channel.dynamics->cylinders()[0];
-  cylinder.vx = 2e-3;
-  cylinder.vy = 1e-3;
-  cylinder.omega = 0.5;
-  auto momentum = [&]() { return channel.momentum(); };
-  const auto initial = momentum();
-  const double h = 1.3 * channel.spacing;
-  const double explicit_limit = 0.125 * h * h * channel.rest_density / channel.viscosity;
-  const double dt = 5 * explicit_limit;
-  ASSERT_LT(dt, 0.25 * h / 0.5); // still within the acoustic CFL limit
-  double impulse_x = 0, impulse_y = 0, max_speed = 0;
-  std::vector<RigidMotion> motions;
-  std::vector<RigidDisplacement> displacements;
-  for (int n = 0; n < 30; ++n) {
-    const double kick = n == 0 ? 0.5 * dt : dt;
-    channel.step(dt, motions, displacements);
-    const auto& loads = channel.solver->body_loads();
-    impulse_x -= kick * (loads[0].force_x + loads[1].force_x);
-    impulse_y -= kick * (loads[0].force_y + loads[1].force_y);
-    const auto& summary = channel.solver->last_implicit_viscous_step();
-    EXPECT_TRUE(summary.converged);
-    EXPECT_GT(summary.iterations, 1u);
-    EXPECT_GT(dt * summary.max_viscous_rate, 2.0); // an explicit step would be unstable
-    const ParticleArrays& p = channel.solver->particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.is_fluid(i))
-        max_speed = std::max(max_speed, std::hypot(p.vx[i], p.vy[i]));
+  // Both theta = 1 (backward Euler) and theta = 1/2 (Crank-Nicolson: the pair forces at
+  // the mean velocity are as antisymmetric).
+  for (const double theta : {1.0, 0.5}) {
+    SCOPED_TRACE("theta = " + std::to_string(theta));
+    CylinderChannel channel(/*implicit=*/true, /*viscosity=*/5.0, /*cylinder_density=*/1e5, theta);
+    auto& cylinder = channel.dynamics->cylinders()[0];
+    cylinder.vx = 2e-3;
+    cylinder.vy = 1e-3;
+    cylinder.omega = 0.5;
+    auto momentum = [&]() { return channel.momentum(); };
+    const auto initial = momentum();
+    const double h = 1.3 * channel.spacing;
+    const double explicit_limit = 0.125 * h * h * channel.rest_density / channel.viscosity;
+    const double dt = 5 * explicit_limit;
+    ASSERT_LT(dt, 0.25 * h / 0.5); // still within the acoustic CFL limit
+    double impulse_x = 0, impulse_y = 0, max_speed = 0;
+    std::vector<RigidMotion> motions;
+    std::vector<RigidDisplacement> displacements;
+    for (int n = 0; n < 30; ++n) {
+      const double kick = n == 0 ? 0.5 * dt : dt;
+      channel.step(dt, motions, displacements);
+      const auto& loads = channel.solver->body_loads();
+      impulse_x -= kick * (loads[0].force_x + loads[1].force_x);
+      impulse_y -= kick * (loads[0].force_y + loads[1].force_y);
+      const auto& summary = channel.solver->last_implicit_viscous_step();
+      EXPECT_TRUE(summary.converged);
+      EXPECT_GT(summary.iterations, 1u);
+      EXPECT_GT(dt * summary.max_viscous_rate, 2.0); // an explicit step would be unstable
+      const ParticleArrays& p = channel.solver->particles();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.is_fluid(i))
+          max_speed = std::max(max_speed, std::hypot(p.vx[i], p.vy[i]));
+    }
+    const auto final = momentum();
+    const double scale = cylinder.mass * 2e-3;
+    EXPECT_NEAR((final[0] - initial[0] - impulse_x) / scale, 0.0, 1e-11);
+    EXPECT_NEAR((final[1] - initial[1] - impulse_y) / scale, 0.0, 1e-11);
+    EXPECT_LT(cylinder.vx, 0.98 * 2e-3); // the heavy cylinder lost 4 % of its speed
+    EXPECT_GT(cylinder.vx, 0.9 * 2e-3);
+    // the fluid never moves faster than the cylinder's surface did
+    EXPECT_LT(max_speed, std::hypot(2e-3, 1e-3) + 0.5 * channel.radius);
   }
-  const auto final = momentum();
-  const double scale = cylinder.mass * 2e-3;
-  EXPECT_NEAR((final[0] - initial[0] - impulse_x) / scale, 0.0, 1e-11);
-  EXPECT_NEAR((final[1] - initial[1] - impulse_y) / scale, 0.0, 1e-11);
-  EXPECT_LT(cylinder.vx, 0.98 * 2e-3); // the heavy cylinder lost 4 % of its speed
-  EXPECT_GT(cylinder.vx, 0.9 * 2e-3);
-  // the fluid never moves faster than the cylinder's surface did
-  EXPECT_LT(max_speed, std::hypot(2e-3, 1e-3) + 0.5 * channel.radius);
 }
 
 TEST(FluidBodyCoupling, CylinderParticlesMoveRigidly) {
