@@ -19,6 +19,10 @@ struct NewtonianCase {
   double reynolds;
   int cells_across;                      // H/dp
   std::string viscous_step = "explicit"; // SPH/viscous step
+  std::string label() const {            // re0.5_n20_explicit etc., for --only
+    return "re" + ResultsTable::number(reynolds) + "_n" + std::to_string(cells_across) + "_" +
+           viscous_step;
+  }
 };
 
 int run_newtonian(const StudyOptions& options) {
@@ -44,6 +48,7 @@ int run_newtonian(const StudyOptions& options) {
           cases.push_back({re, n, step});
     }
   }
+  cases = select_cases(cases, options);
   const std::string source = "cases/newtonian_saos.prm";
   const double H = 0.025, gdot0 = 0.8, omega = 2 * M_PI, eta = 1e-3;
 
@@ -51,6 +56,7 @@ int run_newtonian(const StudyOptions& options) {
                      {"re", "H_over_dp", "viscous_step", "particles", "steps", "G_abs_norm",
                       "G_abs_norm_exact", "G_rel_error", "psi_deg", "psi_exact_deg",
                       "psi_error_deg", "third_harmonic_ratio", "wall_time_s", "quick"});
+  table.keep_other_cases({"re", "H_over_dp", "viscous_step"});
   std::vector<std::vector<std::string>> rows(cases.size());
   std::vector<bool> done(cases.size(), false);
   int failures = 0;
@@ -132,7 +138,7 @@ int run_newtonian(const StudyOptions& options) {
 const StudyRegistration
     registration("newtonian",
                  "Newtonian SAOS at Re = 5e-4 .. 5 and three resolutions against Appendix A",
-                 run_newtonian);
+                 run_newtonian, /*selectable_cases=*/true);
 
 } // namespace
 } // namespace magchain::verification
