@@ -658,8 +658,10 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
       timer.restart();
       stats.cg_iterations = s.solve_linear_system();
       result.wall_times["solve"] += timer.wall_time();
-      if (s.amg_rebuilt)
+      if (s.amg_rebuilt) {
+        result.amg_rebuilt = true;
         result.mesh_decision += "; AMG rebuilt (CG stalled with the moved mesh's old hierarchy)";
+      }
       timer.restart();
       dealii::Tensor<1, 2> applied_field; // H0 along y (both geometries)
       applied_field[1] = s.problem.applied_field;

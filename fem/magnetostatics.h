@@ -103,10 +103,11 @@ struct MagnetostaticResult {
   std::vector<int> field_sample_material;
   std::vector<CycleStats> cycles;
   unsigned int dofs = 0, cells = 0, cg_iterations = 0;
-  double periodic_cut = 0;                  // channel: the mesh's cut x = x0 + s y: x0
-  double periodic_cut_slope = 0;            // s (0: vertical cut, mesh [x0, x0 + L])
-  bool remeshed = true;                     // false: the previous mesh was moved and reused
-  std::string mesh_decision;                // why the mesh was (re)generated or reused
+  double periodic_cut = 0;       // channel: the mesh's cut x = x0 + s y: x0
+  double periodic_cut_slope = 0; // s (0: vertical cut, mesh [x0, x0 + L])
+  bool remeshed = true;          // false: the previous mesh was moved and reused
+  bool amg_rebuilt = false;      // CG stalled on the moved mesh with the old AMG hierarchy
+  std::string mesh_decision;     // why the mesh was (re)generated or reused
   std::map<std::string, double> wall_times; // stage -> seconds
   double wall_time = 0;
   double cpu_time = 0; // CPU seconds of this process during solve() (all threads)

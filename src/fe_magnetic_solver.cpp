@@ -94,6 +94,8 @@ MagneticForceReport FEMagneticSolver::compute(const std::vector<std::array<doubl
   report.error_indicator = result.force_difference;
   report.wall_time_s = result.wall_time;
   report.mesh_decision = result.mesh_decision;
+  report.remeshed = result.remeshed;
+  report.amg_rebuilt = result.amg_rebuilt;
   for (const auto& l : result.loads)
     report.loads.push_back({l.force_x, l.force_y, l.torque_z});
   if (!report_)

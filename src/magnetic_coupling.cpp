@@ -39,14 +39,8 @@ MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres) {
   omp_set_num_threads(threads);
   solve_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++solves_;
-  // fe: "generated", "regenerated (...)", "reused (...)", the last with "; AMG rebuilt ..."
-  // or "; CG failed on it ...: regenerated" appended (fem/magnetostatic_problem.cpp)
-  const std::string& decision = report.mesh_decision;
-  if (!decision.empty() &&
-      (decision.rfind("reused", 0) != 0 || decision.find("regenerated") != std::string::npos))
-    ++mesh_regenerations_;
-  if (decision.find("AMG rebuilt") != std::string::npos)
-    ++amg_rebuilds_;
+  mesh_regenerations_ += report.remeshed;
+  amg_rebuilds_ += report.amg_rebuilt;
   loads_ = std::move(report.loads);
   method_ = report.method;
   error_indicator_ = report.error_indicator;

@@ -25,7 +25,9 @@ struct MagneticForceReport {
   std::string method;              // e.g. "fe-volume", "sph-ring"
   double error_indicator = 0;      // solver's own estimate (relative), 0 if none
   double wall_time_s = 0;
-  std::string mesh_decision; // fe: whether the mesh was reused or regenerated
+  std::string mesh_decision; // fe: whether the mesh was reused or regenerated, and why
+  bool remeshed = false;     // fe: a mesh was generated for this solve
+  bool amg_rebuilt = false;  // fe: CG stalled on the moved mesh; its AMG hierarchy rebuilt
 };
 
 /// H = grad phi sampled by a solve at the points given to set_field_points().

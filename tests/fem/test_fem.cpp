@@ -170,8 +170,9 @@ TEST(FEChannel, PeriodicShiftGivesSameForces) {
   }
 }
 
-// Mesh reuse: a small move reuses (moves) the mesh and agrees with a fresh mesh.
-TEST(FEMeshReuse, MovedMeshAgreesWithFreshMesh) {
+namespace {
+// Two cylinders one above the other in a channel cell (chi = 1), for the mesh-reuse tests.
+ProblemDescription two_cylinder_channel() {
   ProblemDescription p;
   p.geometry = Geometry::channel;
   p.length = 8;
@@ -181,6 +182,13 @@ TEST(FEMeshReuse, MovedMeshAgreesWithFreshMesh) {
   p.susceptibility = {1.0};
   p.applied_field = 1;
   p.mu0 = mu0;
+  return p;
+}
+} // namespace
+
+// Mesh reuse: a small move reuses (moves) the mesh and agrees with a fresh mesh.
+TEST(FEMeshReuse, MovedMeshAgreesWithFreshMesh) {
+  ProblemDescription p = two_cylinder_channel();
   MagnetostaticSolver solver(p, coarse());
   const auto first = solver.solve(p.centers);
   EXPECT_TRUE(first.remeshed);
@@ -203,15 +211,7 @@ TEST(FEMeshReuse, MovedMeshAgreesWithFreshMesh) {
 // CG on a moved mesh with the old AMG hierarchy: when it stalls (forced here after one
 // iteration) the hierarchy is rebuilt and CG restarted, with the same solution.
 TEST(FEMeshReuse, StalledSolveOnMovedMeshRebuildsTheAMGHierarchy) {
-  ProblemDescription p;
-  p.geometry = Geometry::channel;
-  p.length = 8;
-  p.height = 16;
-  p.radius = a;
-  p.centers = {{{4.0, 6.9}}, {{4.0, 9.1}}};
-  p.susceptibility = {1.0};
-  p.applied_field = 1;
-  p.mu0 = mu0;
+  ProblemDescription p = two_cylinder_channel();
   const std::vector<std::array<double, 2>> moved = {{{4.01, 6.9}}, {{3.995, 9.105}}};
   FEOptions impatient = coarse();
   impatient.stale_amg_iterations = 1;
