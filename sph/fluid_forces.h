@@ -30,8 +30,10 @@
 // (midpoint: 5.1 % and 1.1 %), and the free cylinder turned 8.7 % and 5.7 % too fast.
 //
 // Transport-velocity formulation (Adami, Hu & Adams 2013, J. Comput. Phys. 241; optional):
-// fluid particles are advected with v~ = v + dv~, where dv~ = dt/2 b_i comes from a
-// background pressure p_t that acts on the particle positions only,
+// fluid particles are advected with v~ = v + dv~, where dv~ = tau/2 b_i (tau = dt, or a fixed
+// time, FluidModel::transport_shift_time: the shift velocity grows with tau, so with tau = dt
+// a longer step orders the particles harder) comes from a background pressure p_t that acts
+// on the particle positions only,
 //   b_i = -(2 p_t / m_i) sum_j V_i V_j grad_i W_ij           (AHA 2013 eq. 13, V_i = V_j form)
 // which drives the particles towards a uniform distribution without adding a stress to
 // the momentum equation (a background pressure in the equation of state does: p_b times

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <omp.h>
+#include <stdexcept>
 
 namespace magchain::sph {
 
@@ -100,8 +101,66 @@ void ImplicitViscousStep::ghost_linear_part(const ParticleArrays& p, const std::
       sum_x += beta[s] * u[2 * columns[s]];
       sum_y += beta[s] * u[2 * columns[s] + 1];
     }
-    out[2 * j] = -sum_x;
-    out[2 * j + 1] = -sum_y;
+    double ghost_x = -sum_x, ghost_y = -sum_y;
+    if (body_count_ > 0 && body_slot_[j] >= 0) {
+      // g_j = (1 + sum beta) V + omega x rho_j, unknowns (V, a omega) of the body's slot
+      const std::int32_t slot = body_slot_[j];
+      const double* q = &u[particle_entries_ + 3 * slot];
+      const double omega = q[2] / bodies_->bodies[slot].radius;
+      ghost_x += translation_factor_[j] * q[0] - omega * arm_y_[j];
+      ghost_y += translation_factor_[j] * q[1] + omega * arm_x_[j];
+    }
+    out[2 * j] = ghost_x;
+    out[2 * j + 1] = ghost_y;
+  }
+}
+
+void ImplicitViscousStep::setup_bodies(const ParticleArrays& p,
+                                       const std::vector<RigidMotion>& motions,
+                                       const ImplicitBodySystem& bodies) {
+  const std::size_t n = p.size();
+  bodies_ = &bodies;
+  body_count_ = bodies.bodies.size();
+  slot_of_body_.assign(motions.size(), -1);
+  for (std::size_t s = 0; s < body_count_; ++s) {
+    const ImplicitBody& body = bodies.bodies[s];
+    if (body.body >= motions.size() || !(body.radius > 0))
+      throw std::invalid_argument("ImplicitViscousStep: a solved body needs a valid index and "
+                                  "radius > 0");
+    slot_of_body_[body.body] = static_cast<std::int32_t>(s);
+  }
+  for (std::vector<double>* v : {&translation_factor_, &lever_x_, &lever_y_, &arm_x_, &arm_y_})
+    if (v->size() < n)
+      v->resize(n);
+  if (body_slot_.size() < n)
+    body_slot_.resize(n);
+  const std::size_t stride = stride_;
+  const double length = length_;
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t j = 0; j < n; ++j) {
+    body_slot_[j] = p.is_fluid(j) ? -1 : slot_of_body_[p.body[j]];
+    if (body_slot_[j] < 0)
+      continue;
+    const RigidMotion& m = motions[p.body[j]];
+    double rx = p.x[j] - m.centre_x;
+    rx -= length * std::round(rx / length);
+    const double ry = p.y[j] - m.centre_y;
+    // rho_j = (r_j - c) + sum_f beta_jf (r_f - c), r_f - c = (r_j - c) - (r_j - r_f)
+    double arm_x = rx, arm_y = ry, beta_sum = 0;
+    const std::uint32_t* columns = &column_[j * stride];
+    const double* beta = &coefficient_[j * stride];
+    for (std::uint32_t s = 0; s < count_[j]; ++s) {
+      double dx = p.x[j] - p.x[columns[s]];
+      dx -= length * std::round(dx / length);
+      arm_x += beta[s] * (rx - dx);
+      arm_y += beta[s] * (ry - (p.y[j] - p.y[columns[s]]));
+      beta_sum += beta[s];
+    }
+    lever_x_[j] = rx;
+    lever_y_[j] = ry;
+    arm_x_[j] = arm_x;
+    arm_y_[j] = arm_y;
+    translation_factor_[j] = 1.0 + beta_sum;
   }
 }
 
@@ -112,26 +171,70 @@ void ImplicitViscousStep::apply_matrix(const ParticleArrays& p, const std::vecto
   const std::size_t n = p.size();
   const bool parallel = n >= parallel_threshold;
   const std::size_t stride = stride_;
+  const std::size_t bodies = body_count_;
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  if (bodies > 0)
+    std::fill(body_scratch_.begin(), body_scratch_.begin() + 3 * bodies * threads, 0.0);
+  const double length = length_;
   ghost_linear_part(p, u, ghost_work_);
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.is_fluid(i)) {
-      out[2 * i] = out[2 * i + 1] = 0.0;
+#pragma omp parallel if (parallel)
+  {
+    double* body_sum = bodies > 0 ? &body_scratch_[3 * bodies * omp_get_thread_num()] : nullptr;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!p.is_fluid(i)) {
+        out[2 * i] = out[2 * i + 1] = 0.0;
+        continue;
+      }
+      const std::uint32_t* columns = &column_[i * stride];
+      const double* c = &coefficient_[i * stride];
+      double sum_x = 0, sum_y = 0, row = 0;
+      for (std::uint32_t s = 0; s < count_[i]; ++s) {
+        const std::uint32_t j = columns[s];
+        const bool fluid_j = p.is_fluid(j);
+        const double* other = fluid_j ? &u[2 * j] : &ghost_work_[2 * j];
+        row += c[s];
+        sum_x += c[s] * other[0];
+        sum_y += c[s] * other[1];
+        if (!fluid_j && body_sum && body_slot_[j] >= 0) {
+          // the body row's pair term c (w_j - u_i), as force and torque / a
+          const std::int32_t slot = body_slot_[j];
+          const double fx = c[s] * (other[0] - u[2 * i]), fy = c[s] * (other[1] - u[2 * i + 1]);
+          double dx = p.x[i] - p.x[j];
+          dx -= length * std::round(dx / length);
+          const double lever_x = lever_x_[j] + 0.5 * dx;
+          const double lever_y = lever_y_[j] + 0.5 * (p.y[i] - p.y[j]);
+          double* sum = body_sum + 3 * slot;
+          sum[0] += fx;
+          sum[1] += fy;
+          sum[2] += (lever_x * fy - lever_y * fx) / bodies_->bodies[slot].radius;
+        }
+      }
+      const double mass = mass_scale * p.mass[i] * inverse_kick_;
+      out[2 * i] = mass * u[2 * i] + viscous_scale * (row * u[2 * i] - sum_x);
+      out[2 * i + 1] = mass * u[2 * i + 1] + viscous_scale * (row * u[2 * i + 1] - sum_y);
+    }
+  }
+  // Body rows: (M/k + R) q + scale (pair terms + D omega), rotation scaled by a.
+  const std::size_t unknowns = 3 * bodies;
+  for (std::size_t row = 0; row < unknowns; ++row) {
+    const ImplicitBody& body = bodies_->bodies[row / 3];
+    const int component = static_cast<int>(row % 3);
+    const std::size_t k = particle_entries_ + row;
+    if (!body.free[component]) {
+      out[k] = u[k];
       continue;
     }
-    const std::uint32_t* columns = &column_[i * stride];
-    const double* c = &coefficient_[i * stride];
-    double sum_x = 0, sum_y = 0, row = 0;
-    for (std::uint32_t s = 0; s < count_[i]; ++s) {
-      const std::uint32_t j = columns[s];
-      const double* other = p.is_fluid(j) ? &u[2 * j] : &ghost_work_[2 * j];
-      row += c[s];
-      sum_x += c[s] * other[0];
-      sum_y += c[s] * other[1];
-    }
-    const double mass = mass_scale * p.mass[i] * inverse_kick_;
-    out[2 * i] = mass * u[2 * i] + viscous_scale * (row * u[2 * i] - sum_x);
-    out[2 * i + 1] = mass * u[2 * i + 1] + viscous_scale * (row * u[2 * i + 1] - sum_y);
+    double pair_sum = 0;
+    for (int t = 0; t < threads; ++t)
+      pair_sum += body_scratch_[unknowns * t + row];
+    double resistance = 0;
+    for (std::size_t column = 0; column < unknowns; ++column)
+      resistance += body_resistance_[row * unknowns + column] * u[particle_entries_ + column];
+    const double damping =
+        component == 2 ? body.rotational_damping / (body.radius * body.radius) * u[k] : 0.0;
+    out[k] =
+        mass_scale * (body_mass_[row] * u[k] + resistance) + viscous_scale * (pair_sum + damping);
   }
 }
 
@@ -142,8 +245,12 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
   // Jacobi-preconditioned BiCGSTAB (van der Vorst 1992) for both velocity components at
   // once: interleaved vectors, one matrix pass for the two, each component with its own
   // scalars, frozen once converged. Boundary entries of every vector stay 0.
+  // With solved bodies the components are coupled (rotation): the two then share every
+  // scalar (the dot products summed over all unknowns), which is one BiCGSTAB.
   const std::size_t n = p.size();
   const bool parallel = n >= parallel_threshold;
+  const std::size_t total = particle_entries_ + 3 * body_count_;
+  const bool coupled = body_count_ > 0;
   using Pair = std::array<double, 2>;
   auto dot = [&](const std::vector<double>& a, const std::vector<double>& c) {
     double sum_x = 0, sum_y = 0;
@@ -152,12 +259,17 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
       sum_x += a[2 * i] * c[2 * i];
       sum_y += a[2 * i + 1] * c[2 * i + 1];
     }
-    return Pair{{sum_x, sum_y}};
+    if (!coupled)
+      return Pair{{sum_x, sum_y}};
+    double sum = sum_x + sum_y;
+    for (std::size_t k = particle_entries_; k < total; ++k)
+      sum += a[k] * c[k];
+    return Pair{{sum, sum}};
   };
   apply_matrix(p, u, t_, 1.0, theta_);
 #pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t k = 0; k < 2 * n; ++k) {
-    r_[k] = p.is_fluid(k / 2) ? b[k] - t_[k] : 0.0;
+  for (std::size_t k = 0; k < total; ++k) {
+    r_[k] = b[k] - t_[k]; // 0 at boundary particles (b and A u are)
     r0_[k] = r_[k];
     p_[k] = v_[k] = 0.0;
   }
@@ -193,20 +305,20 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
     if (breakdown)
       break;
 #pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t k = 0; k < 2 * n; ++k) {
+    for (std::size_t k = 0; k < total; ++k) {
       const int c = k & 1;
       p_[k] = done[c] ? 0.0 : r_[k] + beta[c] * (p_[k] - omega[c] * v_[k]);
-      y_[k] = p_[k] / diagonal_[k / 2];
+      y_[k] = p_[k] / jacobi_[k];
     }
     apply_matrix(p, y_, v_, 1.0, theta_);
     const Pair r0v = dot(r0_, v_);
     for (int c = 0; c < 2; ++c)
       alpha[c] = done[c] || r0v[c] == 0 ? 0.0 : rho[c] / r0v[c];
 #pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t k = 0; k < 2 * n; ++k) {
+    for (std::size_t k = 0; k < total; ++k) {
       const int c = k & 1;
       s_[k] = r_[k] - alpha[c] * v_[k];
-      z_[k] = s_[k] / diagonal_[k / 2];
+      z_[k] = s_[k] / jacobi_[k];
     }
     const Pair s2 = dot(s_, s_);
     bool half[2]; // converged at the half step: u += alpha y only
@@ -217,7 +329,7 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
     for (int c = 0; c < 2; ++c)
       omega[c] = done[c] || half[c] || !(tt[c] > 0) ? 0.0 : ts[c] / tt[c];
 #pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t k = 0; k < 2 * n; ++k) {
+    for (std::size_t k = 0; k < total; ++k) {
       const int c = k & 1;
       if (done[c])
         continue;
@@ -241,15 +353,24 @@ ImplicitViscousSummary
 ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kernel& kernel,
                            const ViscousModel& viscous, double kick, double theta,
                            const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads,
-                           double tolerance, unsigned int max_iterations) {
+                           double tolerance, unsigned int max_iterations,
+                           ImplicitBodySystem* bodies) {
   const std::size_t n = p.size();
   const bool parallel = n >= parallel_threshold;
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  particle_entries_ = 2 * n;
+  body_count_ = bodies ? bodies->bodies.size() : 0;
+  bodies_ = bodies;
+  length_ = cells.length();
+  const std::size_t body_unknowns = 3 * body_count_;
+  const std::size_t total = particle_entries_ + body_unknowns;
   for (std::vector<double>* v : {&diagonal_, &coupling_sum_, &ghost_x_, &ghost_y_})
     if (v->size() < n)
       v->resize(n);
-  for (std::vector<double>* v : {&ghost_work_, &u_, &b_, &r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_})
-    if (v->size() < 2 * n)
-      v->resize(2 * n);
+  for (std::vector<double>* v :
+       {&ghost_work_, &u_, &b_, &r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_, &jacobi_})
+    if (v->size() < total)
+      v->resize(total);
   if (count_.size() < n)
     count_.resize(n);
   for (;;) {
@@ -264,8 +385,37 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
   inverse_kick_ = 1.0 / kick;
   theta_ = theta;
   const std::size_t stride = stride_;
+  const double length = length_;
 
-  // The ghosts' rigid part g_j = w_j + sum_f beta_jf v_f^n (w_j: wall_boundary.cpp at v^n).
+  // Solved bodies: the ghosts' rigid basis, the scaled inertia and resistance.
+  auto scale = [&](std::size_t row) { // l_c: 1 for V, a for omega
+    return row % 3 == 2 ? bodies->bodies[row / 3].radius : 1.0;
+  };
+  auto is_free = [&](std::size_t row) { return bodies->bodies[row / 3].free[row % 3]; };
+  if (body_count_ > 0) {
+    if (bodies->resistance &&
+        (bodies->resistance->resistance.size() != body_unknowns * body_unknowns ||
+         bodies->resistance->drive.size() != body_unknowns))
+      throw std::invalid_argument("ImplicitViscousStep: the bodies' resistance needs 3N x 3N "
+                                  "entries");
+    setup_bodies(p, motions, *bodies);
+    body_mass_.resize(body_unknowns);
+    body_resistance_.assign(body_unknowns * body_unknowns, 0.0);
+    if (body_scratch_.size() < 6 * body_unknowns * threads)
+      body_scratch_.resize(6 * body_unknowns * threads);
+    for (std::size_t row = 0; row < body_unknowns; ++row) {
+      const double l = scale(row);
+      body_mass_[row] = bodies->bodies[row / 3].inertia[row % 3] / (l * l * kick);
+      if (bodies->resistance && is_free(row))
+        for (std::size_t column = 0; column < body_unknowns; ++column)
+          if (is_free(column))
+            body_resistance_[row * body_unknowns + column] =
+                bodies->resistance->resistance[row * body_unknowns + column] / (l * scale(column));
+    }
+  }
+
+  // The ghosts' rigid part g_j = w_j + sum_f beta_jf v_f^n (w_j: wall_boundary.cpp at v^n);
+  // for a solved body only its prescribed part (the rest is in the unknowns).
   const double* wx = p.viscous_vx.data();
   const double* wy = p.viscous_vy.data();
 #pragma omp parallel for schedule(static) if (parallel)
@@ -279,9 +429,25 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
       gx += beta[s] * p.velocity_x[columns[s]];
       gy += beta[s] * p.velocity_y[columns[s]];
     }
+    if (body_count_ > 0 && body_slot_[j] >= 0) {
+      const ImplicitBody& body = bodies->bodies[body_slot_[j]];
+      const RigidMotion& m = motions[p.body[j]];
+      if (body.free[0])
+        gx -= translation_factor_[j] * m.velocity_x;
+      if (body.free[1])
+        gy -= translation_factor_[j] * m.velocity_y;
+      if (body.free[2]) {
+        gx += m.angular_velocity * arm_y_[j];
+        gy -= m.angular_velocity * arm_x_[j];
+      }
+    }
     ghost_x_[j] = gx;
     ghost_y_[j] = gy;
   }
+  // The bodies' old unknowns (V, a omega)^{n-1/2}, 0 where prescribed.
+  auto old_body_unknown = [&](std::size_t row) {
+    return is_free(row) ? scale(row) * bodies->bodies[row / 3].velocity[row % 3] : 0.0;
+  };
   // The old velocity's viscous part V(v^{n-1/2}) (in t_), for theta < 1.
   const bool old_part = theta < 1.0;
   if (old_part) {
@@ -291,6 +457,8 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
       r_[2 * i] = fluid ? p.vx[i] : 0.0;
       r_[2 * i + 1] = fluid ? p.vy[i] : 0.0;
     }
+    for (std::size_t row = 0; row < body_unknowns; ++row)
+      r_[particle_entries_ + row] = old_body_unknown(row);
     apply_matrix(p, r_, t_, 0.0, 1.0);
   }
   // Right-hand side, first guess, the Jacobi diagonal.
@@ -299,6 +467,7 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.is_fluid(i)) {
       u_[2 * i] = u_[2 * i + 1] = b_[2 * i] = b_[2 * i + 1] = 0.0;
+      jacobi_[2 * i] = jacobi_[2 * i + 1] = 1.0;
       continue;
     }
     const double m_over_k = p.mass[i] / kick;
@@ -322,6 +491,7 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
         }
     }
     diagonal_[i] = m_over_k + theta * (diagonal_[i] + ghost_share);
+    jacobi_[2 * i] = jacobi_[2 * i + 1] = diagonal_[i];
     if (old_part) {
       bx -= (1.0 - theta) * t_[2 * i];
       by -= (1.0 - theta) * t_[2 * i + 1];
@@ -332,14 +502,91 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
     u_[2 * i] = 2.0 * p.velocity_x[i] - p.vx[i];
     u_[2 * i + 1] = 2.0 * p.velocity_y[i] - p.vy[i];
   }
+  if (body_count_ > 0) {
+    // Body rows: sum over their pairs of c g_j (the prescribed ghost part, to the right-hand
+    // side) and of the diagonal's share c dw_j/dq_c . L_c.
+    std::fill(body_scratch_.begin(), body_scratch_.begin() + 6 * body_count_ * threads, 0.0);
+#pragma omp parallel if (parallel)
+    {
+      double* sums = &body_scratch_[6 * body_count_ * omp_get_thread_num()];
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!p.is_fluid(i))
+          continue;
+        const std::uint32_t* columns = &column_[i * stride];
+        const double* c = &coefficient_[i * stride];
+        for (std::uint32_t s = 0; s < count_[i]; ++s) {
+          const std::uint32_t j = columns[s];
+          if (p.is_fluid(j) || body_slot_[j] < 0)
+            continue;
+          const std::int32_t slot = body_slot_[j];
+          const double a = bodies->bodies[slot].radius;
+          double dx = p.x[i] - p.x[j];
+          dx -= length * std::round(dx / length);
+          const double lever_x = lever_x_[j] + 0.5 * dx;
+          const double lever_y = lever_y_[j] + 0.5 * (p.y[i] - p.y[j]);
+          double* sum = sums + 6 * slot;
+          sum[0] += c[s] * ghost_x_[j];
+          sum[1] += c[s] * ghost_y_[j];
+          sum[2] += c[s] * (lever_x * ghost_y_[j] - lever_y * ghost_x_[j]) / a;
+          sum[3] += c[s] * translation_factor_[j];
+          sum[4] += c[s] * translation_factor_[j];
+          sum[5] += c[s] * (arm_x_[j] * lever_x + arm_y_[j] * lever_y) / (a * a);
+        }
+      }
+    }
+    for (std::size_t row = 0; row < body_unknowns; ++row) {
+      const std::size_t k = particle_entries_ + row, slot = row / 3;
+      const int component = static_cast<int>(row % 3);
+      const ImplicitBody& body = bodies->bodies[slot];
+      if (!body.free[component]) {
+        b_[k] = u_[k] = 0.0;
+        jacobi_[k] = 1.0;
+        continue;
+      }
+      double prescribed_ghosts = 0, diagonal_share = 0;
+      for (int t = 0; t < threads; ++t) {
+        prescribed_ghosts += body_scratch_[6 * body_count_ * t + 6 * slot + component];
+        diagonal_share += body_scratch_[6 * body_count_ * t + 6 * slot + 3 + component];
+      }
+      const BodyLoad& pressure = loads[body.body]; // the fluid's load so far: no viscous part
+      const double fluid_load[3] = {pressure.force_x, pressure.force_y, pressure.torque};
+      double load = body.external_load[component] + fluid_load[component];
+      if (bodies->resistance) {
+        load += bodies->resistance->drive[row];
+        for (std::size_t column = 0; column < body_unknowns; ++column)
+          if (!is_free(column))
+            load -= bodies->resistance->resistance[row * body_unknowns + column] *
+                    bodies->bodies[column / 3].velocity[column % 3];
+      }
+      const double l = scale(row);
+      const double damping =
+          component == 2 ? body.rotational_damping / (body.radius * body.radius) : 0.0;
+      b_[k] = body_mass_[row] * old_body_unknown(row) + load / l - prescribed_ghosts;
+      if (old_part)
+        b_[k] -= (1.0 - theta) * t_[k];
+      jacobi_[k] = body_mass_[row] + body_resistance_[row * body_unknowns + row] +
+                   theta * (diagonal_share + damping);
+      // first guess: q^{n-1/2} + dt A^{n-1}, as for the fluid
+      const RigidMotion& m = motions[body.body];
+      const double predicted[3] = {m.velocity_x, m.velocity_y, m.angular_velocity};
+      u_[k] = 2.0 * l * predicted[component] - old_body_unknown(row);
+    }
+  }
 
   ImplicitViscousSummary summary;
   summary.max_viscous_rate = max_rate;
   summary.iterations =
       solve(p, b_, u_, tolerance, max_iterations, summary.relative_residual, summary.converged);
 
-  // ubar = theta u + (1 - theta) v^{n-1/2}, its ghost velocities, then the viscous
-  // accelerations and body loads from the pair terms at ubar.
+  if (body_count_ > 0) {
+    bodies->new_velocity.resize(body_unknowns);
+    for (std::size_t row = 0; row < body_unknowns; ++row)
+      bodies->new_velocity[row] = is_free(row) ? u_[particle_entries_ + row] / scale(row)
+                                               : bodies->bodies[row / 3].velocity[row % 3];
+  }
+  // ubar = theta u + (1 - theta) v^{n-1/2} (qbar likewise), its ghost velocities, then the
+  // viscous accelerations and body loads from the pair terms at ubar.
   if (old_part) {
 #pragma omp parallel for schedule(static) if (parallel)
     for (std::size_t i = 0; i < n; ++i)
@@ -347,6 +594,10 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
         u_[2 * i] = theta * u_[2 * i] + (1.0 - theta) * p.vx[i];
         u_[2 * i + 1] = theta * u_[2 * i + 1] + (1.0 - theta) * p.vy[i];
       }
+    for (std::size_t row = 0; row < body_unknowns; ++row) {
+      const std::size_t k = particle_entries_ + row;
+      u_[k] = theta * u_[k] + (1.0 - theta) * old_body_unknown(row);
+    }
   }
   ghost_linear_part(p, u_, ghost_work_);
 #pragma omp parallel for schedule(static) if (parallel)
@@ -355,14 +606,12 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
       p.viscous_vx[j] = ghost_x_[j] + ghost_work_[2 * j];
       p.viscous_vy[j] = ghost_y_[j] + ghost_work_[2 * j + 1];
     }
-  const int threads = parallel ? omp_get_max_threads() : 1;
-  const std::size_t bodies = loads.size();
-  scratch_.assign(bodies * threads, BodyLoad{});
-  const double length = cells.length();
+  const std::size_t load_count = loads.size();
+  scratch_.assign(load_count * threads, BodyLoad{});
   double max_a2 = 0;
 #pragma omp parallel if (parallel) reduction(max : max_a2)
   {
-    BodyLoad* mine = &scratch_[bodies * omp_get_thread_num()];
+    BodyLoad* mine = &scratch_[load_count * omp_get_thread_num()];
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (!p.is_fluid(i))
@@ -401,9 +650,9 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
       max_a2 = std::max(max_a2, p.ax[i] * p.ax[i] + p.ay[i] * p.ay[i]);
     }
   }
-  for (std::size_t b = 0; b < bodies; ++b)
+  for (std::size_t b = 0; b < load_count; ++b)
     for (int t = 0; t < threads; ++t) {
-      const BodyLoad& s = scratch_[bodies * t + b];
+      const BodyLoad& s = scratch_[load_count * t + b];
       loads[b].force_x += s.force_x;
       loads[b].force_y += s.force_y;
       loads[b].torque += s.torque;
@@ -416,7 +665,8 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
 #define MAGCHAIN_INSTANTIATE(K)                                                                    \
   template ImplicitViscousSummary ImplicitViscousStep::apply<K>(                                   \
       ParticleArrays&, const CellList&, const K&, const ViscousModel&, double, double,             \
-      const std::vector<RigidMotion>&, std::vector<BodyLoad>&, double, unsigned int);
+      const std::vector<RigidMotion>&, std::vector<BodyLoad>&, double, unsigned int,               \
+      ImplicitBodySystem*);
 MAGCHAIN_INSTANTIATE(WendlandC2)
 MAGCHAIN_INSTANTIATE(QuinticSpline)
 #undef MAGCHAIN_INSTANTIATE

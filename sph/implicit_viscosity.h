@@ -35,17 +35,51 @@
 // old-velocity ghosts w(v^{n-1/2}) use the body velocity g_j at t_n, like the new ones. The torque
 // takes the pair midpoint as the lever (fluid_forces.h). A steady state is the same as the explicit
 // scheme's: only transients differ, by O(k) (theta = 1) or O(k^2) (theta = 1/2).
+//
+// Monolithic body coupling (SPH/body coupling = monolithic, ImplicitBodySystem): the free
+// bodies' velocities q = (V, omega) are unknowns of the same system. A ghost's rigid part is
+// linear in them, g_j = (1 + sum_f beta_jf) V + omega x rho_j, rho_j = (r_j - c) + sum_f
+// beta_jf (r_f - c) (wall_boundary.cpp), and each free body adds Newton-Euler rows
+//   M (q - q^{n-1/2}) / k = F_ext + F_p + sum_{i, j in body} -c_ij (w_j(ubar, qbar) - ubar_i)
+//                           - D omegabar + drive - R q
+// (force, and torque with the pair-midpoint lever; F_p the pressure load of this step, D = 2 pi
+// eta a^2 the traction correction of rigid_cylinders.h, drive - R q the film and linearised
+// contact of rigid_cylinders.h at backward Euler). Fluid and bodies then share the theta
+// method, so the body update is as stable as the fluid's (the partitioned update needs
+// dt 2 K a^2 / I < 2 for the rotation, BodyLoad::viscous_coupling K) and Crank-Nicolson applies
+// to free bodies. The rotation unknown is a omega and the torque row is divided by a, so that
+// all rows are forces per unit length in the residual. Rotation couples the x and y components:
+// with bodies the BiCGSTAB runs as one iteration over all unknowns.
 #pragma once
 
 #include "cell_list.h"
 #include "fluid_forces.h"
 #include "particle_system.h"
 #include "rigid_boundary.h"
+#include "rigid_cylinders.h"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
 namespace magchain::sph {
+
+/// A body whose velocity is solved with the fluid's (monolithic coupling, see above).
+struct ImplicitBody {
+  std::size_t body = 0;                            // index into motions and loads
+  std::array<bool, 3> free{{false, false, false}}; // v_x, v_y, omega solved (else prescribed)
+  std::array<double, 3> inertia{{0, 0, 0}};        // m, m, I [kg/m, kg/m, kg m]
+  std::array<double, 3> velocity{{0, 0, 0}};       // q^{n-1/2} (free), the prescribed value (else)
+  std::array<double, 3> external_load{{0, 0, 0}};  // loads at t_n besides the fluid's and R's
+  double rotational_damping = 0; // D of the torque -D omega (traction correction) [N s]
+  double radius = 1;             // a [m]: unknown a omega, torque row / a
+};
+
+struct ImplicitBodySystem {
+  std::vector<ImplicitBody> bodies;
+  const LinearResistance* resistance = nullptr; // f = drive - R q (3 per body), backward Euler
+  std::vector<double> new_velocity;             // out: q^{n+1/2}, 3 per body
+};
 
 struct ImplicitViscousSummary {
   unsigned int iterations = 0;  // BiCGSTAB iterations of this step (both components at once)
@@ -63,25 +97,34 @@ public:
   /// guess), p.viscous_vx/vy (boundary: ghost velocities), p.current_volume and
   /// p.inverse_viscous_moment. `kick` is the step that advance() will apply to v. The
   /// boundary particles' viscous_vx/vy become the ghost velocities w(ubar). `theta` in
-  /// [1/2, 1]: 1 backward Euler, 1/2 Crank-Nicolson.
+  /// [1/2, 1]: 1 backward Euler, 1/2 Crank-Nicolson. `bodies` (optional): bodies solved with
+  /// the fluid; `loads` must then hold the fluid's pressure load of this step on entry, and
+  /// bodies->new_velocity receives their q^{n+1/2}.
   template <typename Kernel>
   ImplicitViscousSummary
   apply(ParticleArrays& p, const CellList& cells, const Kernel& kernel, const ViscousModel& viscous,
         double kick, double theta, const std::vector<RigidMotion>& motions,
-        std::vector<BodyLoad>& loads, double tolerance, unsigned int max_iterations = 1000);
+        std::vector<BodyLoad>& loads, double tolerance, unsigned int max_iterations = 1000,
+        ImplicitBodySystem* bodies = nullptr);
 
 private:
   template <typename Kernel>
   bool assemble(const ParticleArrays& p, const CellList& cells, const Kernel& kernel,
                 const ViscousModel& viscous);
-  // out[2 j], out[2 j + 1] = -sum_f beta_jf u_f for every boundary particle j (u interleaved)
+  // out[2 j], out[2 j + 1] = -sum_f beta_jf u_f for every boundary particle j (u interleaved),
+  // plus its body's part (1 + sum beta) V + omega x rho_j if the body is solved for
   void ghost_linear_part(const ParticleArrays& p, const std::vector<double>& u,
                          std::vector<double>& out) const;
   // out = (m/k) u + scale V(u) for both velocity components (interleaved; boundary entries
   // 0), V(u)_i = sum_j c_ij (u_i - u_j) with a boundary j's u_j its ghosts' linear part; A u
-  // with scale = theta
+  // with scale = theta. Body rows (after the 2n particle entries): mass_scale (M/k + R) q +
+  // viscous_scale (sum of the body's pair terms + D omega), scaled as described above;
+  // prescribed components: the identity.
   void apply_matrix(const ParticleArrays& p, const std::vector<double>& u, std::vector<double>& out,
                     double mass_scale, double viscous_scale);
+  // Per body component of a solved body: the rigid basis of the ghosts (set up by apply())
+  void setup_bodies(const ParticleArrays& p, const std::vector<RigidMotion>& motions,
+                    const ImplicitBodySystem& bodies);
   // BiCGSTAB for A u = b (both components), u holding the first guess; returns the iterations
   unsigned int solve(const ParticleArrays& p, const std::vector<double>& b, std::vector<double>& u,
                      double tolerance, unsigned int max_iterations, double& relative_residual,
@@ -100,7 +143,20 @@ private:
   // two entries per particle (x, y interleaved): the ghosts' linear part in apply_matrix,
   // the solution, the right-hand side and the BiCGSTAB vectors
   std::vector<double> ghost_work_, u_, b_, r_, r0_, p_, v_, s_, t_, y_, z_;
+  std::vector<double> jacobi_; // the preconditioner's diagonal, one per unknown
   std::vector<BodyLoad> scratch_;
+  // Monolithic body coupling: 3 unknowns per solved body after the 2n particle entries.
+  std::size_t particle_entries_ = 0, body_count_ = 0;
+  double length_ = 0;
+  const ImplicitBodySystem* bodies_ = nullptr;
+  std::vector<std::int32_t> slot_of_body_; // body index -> its slot in bodies_, -1: none
+  std::vector<std::int32_t> body_slot_;    // per boundary particle: its body's slot, -1: none
+  std::vector<double> translation_factor_; // 1 + sum_f beta_jf
+  std::vector<double> lever_x_, lever_y_;  // r_j - c (nearest periodic image)
+  std::vector<double> arm_x_, arm_y_;      // rho_j
+  std::vector<double> body_mass_;          // M_c / (l_c^2 k) per body unknown
+  std::vector<double> body_resistance_;    // R / (l_c l_d), free components only (3nb x 3nb)
+  std::vector<double> body_scratch_;       // per-thread sums of the body rows
 };
 
 } // namespace magchain::sph

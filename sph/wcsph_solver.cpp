@@ -106,9 +106,9 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
                                     fluid_.body_force_y, motions, loads_, load_scratch_, transport);
   if (implicit && rates_.finite) {
     const double kick = first_step_ ? 0.5 * planned_dt_ : planned_dt_;
-    implicit_summary_ =
-        implicit_viscosity_.apply(p, cells_, kernel, viscous, kick, fluid_.implicit_viscous_theta,
-                                  motions, loads_, fluid_.implicit_viscous_tolerance);
+    implicit_summary_ = implicit_viscosity_.apply(
+        p, cells_, kernel, viscous, kick, fluid_.implicit_viscous_theta, motions, loads_,
+        fluid_.implicit_viscous_tolerance, 1000, implicit_bodies_);
     rates_.max_viscous_rate = implicit_summary_.max_viscous_rate;
     rates_.max_acceleration = implicit_summary_.max_acceleration;
     rates_.finite = std::isfinite(implicit_summary_.max_acceleration);
@@ -144,6 +144,7 @@ StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>
   std::size_t escaped = n;
   const double kick = first_step_ ? 0.5 * dt : dt;
   const bool transport = fluid_.transport_pressure > 0;
+  const double shift_time = fluid_.transport_shift_time > 0 ? fluid_.transport_shift_time : dt;
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(min : escaped)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fluid(i)) {
@@ -151,9 +152,9 @@ StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>
       p.vx[i] += kick * p.ax[i];
       p.vy[i] += kick * p.ay[i];
       p.rho[i] += kick * p.drho_dt[i];
-      if (transport) { // dv~^{n+1/2} = dt/2 b^n
-        p.shift_vx[i] = 0.5 * dt * p.transport_ax[i];
-        p.shift_vy[i] = 0.5 * dt * p.transport_ay[i];
+      if (transport) { // dv~^{n+1/2} = tau/2 b^n (tau = dt unless set)
+        p.shift_vx[i] = 0.5 * shift_time * p.transport_ax[i];
+        p.shift_vy[i] = 0.5 * shift_time * p.transport_ay[i];
       }
       p.x[i] += dt * (p.vx[i] + p.shift_vx[i]);
       p.y[i] += dt * (p.vy[i] + p.shift_vy[i]);

@@ -32,6 +32,7 @@ struct FluidModel {
   double speed_of_sound = 1;                 // c [m/s]
   double background_pressure = 0;            // p_b [Pa], in the equation of state
   double transport_pressure = 0;             // p_t [Pa] of the transport velocity; 0 = off
+  double transport_shift_time = 0;           // tau of its shift dv~ = tau/2 b [s]; 0 = the step
   double body_force_x = 0, body_force_y = 0; // g [m/s^2]
   bool corrected_viscosity = true;           // second-moment corrected Morris operator
   bool implicit_viscosity = false;           // implicit viscous step (implicit_viscosity.h)
@@ -67,6 +68,12 @@ public:
                       const std::vector<RigidMotion>& motions_before);
 
   void set_time_step(double dt) { planned_dt_ = dt; }
+  /// tau of the transport velocity's shift dv~ = tau/2 b [s]; 0: the step dt.
+  void set_transport_shift_time(double tau) { fluid_.transport_shift_time = tau; }
+  /// Bodies whose velocities the implicit viscous step solves with the fluid's (monolithic
+  /// coupling, implicit_viscosity.h); nullptr: none. Read at every evaluate(), which writes
+  /// their new velocities into it.
+  void set_implicit_bodies(ImplicitBodySystem* bodies) { implicit_bodies_ = bodies; }
   /// The implicit viscous solve of the last evaluate() (iterations 0 with the explicit step).
   const ImplicitViscousSummary& last_implicit_viscous_step() const { return implicit_summary_; }
   const std::vector<BodyLoad>& body_loads() const { return loads_; }
@@ -111,6 +118,7 @@ private:
   double planned_dt_ = 0;
   ImplicitViscousStep implicit_viscosity_;
   ImplicitViscousSummary implicit_summary_;
+  ImplicitBodySystem* implicit_bodies_ = nullptr;
 };
 
 } // namespace magchain::sph

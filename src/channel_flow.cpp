@@ -110,30 +110,41 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   flow.solver =
       std::make_unique<sph::WCSPHSolver>(std::move(particles), fluid, geometry, flow.bodies);
 
-  // Constant time step: acoustic CFL with the wall speed, and the viscous limit.
+  // Constant time step: acoustic CFL with the wall speed, and the viscous limit. The explicit
+  // step (all limits) is also the transport shift's tau with SPH/transport shift time = explicit.
   const double h = flow.smoothing_length;
   const double nu = scene.kinematic_viscosity();
-  double dt = scene.sph.cfl_number * h / (flow.speed_of_sound + flow.walls.wall_speed);
-  if (!scene.sph.implicit_viscosity) // the implicit viscous step has no viscous limit
-    dt = std::min(dt, scene.sph.viscous_time_step_factor * h * h / nu);
-  if (scene.flow.body_force != 0) // force condition, dt <= 0.25 sqrt(h / |g|) (Morris et al.)
-    dt = std::min(dt, 0.25 * std::sqrt(h / std::abs(scene.flow.body_force)));
+  auto time_step = [&](bool viscous_limit, bool contact_limit) {
+    double dt = scene.sph.cfl_number * h / (flow.speed_of_sound + flow.walls.wall_speed);
+    if (viscous_limit)
+      dt = std::min(dt, scene.sph.viscous_time_step_factor * h * h / nu);
+    if (scene.flow.body_force != 0) // force condition, dt <= 0.25 sqrt(h / |g|) (Morris et al.)
+      dt = std::min(dt, 0.25 * std::sqrt(h / std::abs(scene.flow.body_force)));
+    if (contact_limit && flow.contact_time_step > 0)
+      dt = std::min(dt, flow.contact_time_step);
+    if (scene.flow.mode == FlowMode::saos) {
+      // A whole number of steps per period keeps the sampling phase-locked.
+      const double period = 2.0 * M_PI / scene.flow.angular_frequency;
+      dt = period / std::ceil(period / dt);
+    }
+    return dt;
+  };
   if (scene.particles.count() > 0 && !scene.particles.fixed && flow.contact.stiffness() > 0) {
     // Explicit contact: 0.2 sqrt(m_reduced / k) resolves the contact oscillation (period
     // 2 pi sqrt(m_reduced / k)) with about 30 steps; m_reduced = m/2 for a pair.
     const double mass =
         scene.cylinder_density() * M_PI * scene.particles.radius * scene.particles.radius;
     flow.contact_time_step = 0.2 * std::sqrt(0.5 * mass / flow.contact.stiffness());
-    if (!scene.contact.implicit) // Contact/implicit: linearised in the body update instead
-      dt = std::min(dt, flow.contact_time_step);
   }
-  if (scene.flow.mode == FlowMode::saos) {
-    // A whole number of steps per period keeps the sampling phase-locked.
-    const double period = 2.0 * M_PI / scene.flow.angular_frequency;
-    dt = period / std::ceil(period / dt);
-  }
+  // the implicit viscous step has no viscous limit; Contact/implicit (linearised in the body
+  // update) no contact limit
+  const double dt = time_step(!scene.sph.implicit_viscosity, !scene.contact.implicit);
   flow.time_step = dt;
   flow.solver->set_time_step(dt);
+  if (scene.sph.transport_shift_explicit_step && fluid.transport_pressure > 0) {
+    flow.transport_shift_time = time_step(true, true);
+    flow.solver->set_transport_shift_time(flow.transport_shift_time);
+  }
   return flow;
 }
 

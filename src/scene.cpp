@@ -247,6 +247,7 @@ Scene parse_scene(ParameterHandler& prm) {
   const std::string transport_choice = prm.get("transport velocity");
   scene.sph.transport_pressure =
       quantity(prm, "SPH", "transport pressure", Dimension::dimensionless);
+  scene.sph.transport_shift_explicit_step = prm.get("transport shift time") == "explicit";
   scene.sph.background_pressure =
       automatic_background ? -1.0
                            : quantity(prm, "SPH", "background pressure", Dimension::dimensionless);
@@ -262,6 +263,7 @@ Scene parse_scene(ParameterHandler& prm) {
   scene.sph.implicit_viscous_theta = viscous_step == "crank-nicolson" ? 0.5 : 1.0;
   scene.sph.implicit_viscous_tolerance =
       quantity(prm, "SPH", "implicit viscous tolerance", Dimension::dimensionless);
+  scene.sph.monolithic_body_coupling = prm.get("body coupling") == "monolithic";
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
   prm.leave_subsection();
 
@@ -591,12 +593,19 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "no transport velocity, else 0");
   prm.declare_entry("transport velocity", "auto", Selection("auto|on|off"),
                     "Transport-velocity formulation (Adami, Hu & Adams 2013): particles move "
-                    "with v + dt/2 b, b the acceleration of a background pressure that acts on "
+                    "with v + tau/2 b (tau: transport shift time), b the acceleration of a "
+                    "background pressure that acts on "
                     "positions only; auto = on with cylinders");
   prm.declare_entry("transport pressure", "1", Anything(),
                     "Background pressure p_t of the transport velocity as a fraction of "
                     "rho0 c_flow^2, c_flow the speed of sound of the flow alone (without the "
                     "cylinders' magnetic loads; Adami et al. 2013 use p_t = rho0 c^2)");
+  prm.declare_entry("transport shift time", "step", Selection("step|explicit"),
+                    "tau in the transport velocity's shift dv~ = tau/2 b (sph/fluid_forces.h): "
+                    "step = the run's dt (Adami et al. 2013), so that a longer step orders the "
+                    "particles harder; explicit = the dt of the explicit viscous step (acoustic, "
+                    "viscous and contact limits), so that a run with an implicit step keeps the "
+                    "explicit run's particle ordering and steady state");
   prm.declare_entry("CFL number", "0.25", Anything(), "dt <= CFL h / (c + |v|max)");
   prm.declare_entry("viscous time step factor", "auto", Anything(),
                     "dt <= factor h^2 / nu; auto = 0.125, 0.0625 for free cylinders in a "
@@ -608,11 +617,19 @@ void declare_scene_parameters(ParameterHandler& prm) {
                     "explicit: the viscous term at t_n, dt <= viscous time step factor h^2/nu; "
                     "implicit: backward Euler at the new velocity (first order in time); "
                     "crank-nicolson: at the mean of the old and new velocities (second order; "
-                    "only without free cylinders, whose gap fluid it leaves ringing); "
+                    "with free cylinders only with body coupling = monolithic: with the "
+                    "partitioned update their gap fluid rings); "
                     "both solve a linear system each step (BiCGSTAB) and take dt from the "
                     "acoustic CFL and contact limits only (sph/implicit_viscosity.h)");
   prm.declare_entry("implicit viscous tolerance", "1e-8", Anything(),
                     "Relative residual |r|/|b| at which the implicit viscous solve stops");
+  prm.declare_entry("body coupling", "partitioned", Selection("partitioned|monolithic"),
+                    "How the free cylinders' velocities follow the implicit viscous step: "
+                    "partitioned: Newton-Euler after the fluid, under its loads at t_n (stable "
+                    "for dt 2 K a^2 / I < 2, BodyLoad::viscous_coupling K); monolithic: solved "
+                    "with the fluid's in the same linear system, with the same theta, the "
+                    "film and the implicit contact (sph/implicit_viscosity.h). Needs viscous "
+                    "step = implicit or crank-nicolson");
   prm.declare_entry("threads", "0", Anything(),
                     "Threads of the SPH loops (OpenMP) and of the FE solver's assembly and force "
                     "integrals (deal.II tasks); 0 = all cores");
@@ -761,10 +778,14 @@ void validate_scene(const Scene& scene) {
   // Crank-Nicolson leaves the stiffest viscous modes undamped (amplification -> -1): the
   // fluid in a gap beside a free body then rings, and the explicit body update feeds on it
   // (measured: sigma* of the Table 1 chain without field -12 % at gdot t = 0.3, README).
+  // With the monolithic coupling the bodies share the fluid's theta method and nothing rings.
   require(!(s.implicit_viscosity && s.implicit_viscous_theta < 1.0 && scene.particles.count() > 0 &&
-            !scene.particles.fixed),
-          "SPH/viscous step = crank-nicolson needs fixed cylinders (Particles/fixed = true) or "
-          "none: with free cylinders use implicit");
+            !scene.particles.fixed && !s.monolithic_body_coupling),
+          "SPH/viscous step = crank-nicolson needs fixed cylinders (Particles/fixed = true), "
+          "none, or SPH/body coupling = monolithic: with free cylinders and the partitioned "
+          "update use implicit");
+  require(!s.monolithic_body_coupling || s.implicit_viscosity,
+          "SPH/body coupling = monolithic needs SPH/viscous step = implicit or crank-nicolson");
   const double dp = scene.particle_spacing();
   if (d.type == DomainType::channel) {
     require(d.height / dp >= 8,

@@ -154,7 +154,9 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     if (solver.fluid().transport_pressure > 0)
       log << "  transport velocity: p_t = " << solver.fluid().transport_pressure << " Pa ("
           << scene.sph.transport_pressure
-          << " rho c_flow^2, c_flow = " << flow.transport_speed_of_sound << " m/s)\n";
+          << " rho c_flow^2, c_flow = " << flow.transport_speed_of_sound << " m/s), shift time "
+          << (flow.transport_shift_time > 0 ? flow.transport_shift_time : dt)
+          << (flow.transport_shift_time > 0 ? " s (the explicit step)\n" : " s (the step)\n");
     if (scene.flow.body_force != 0)
       log << "  body force g = " << scene.flow.body_force
           << " m/s^2 along x (Poiseuille centreline speed g H^2/(8 nu) = "
@@ -244,6 +246,13 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   sph::LinearResistance body_implicit_load;
   const bool implicit_contact = scene.contact.implicit && cylinder_count > 0;
   std::vector<double> body_velocities(3 * cylinder_count, 0.0);
+  const std::vector<CylinderLoad>* magnetic_loads = nullptr;
+  // SPH/body coupling = monolithic: the cylinders' velocities solved with the fluid's
+  const bool monolithic = scene.sph.monolithic_body_coupling && cylinder_count > 0;
+  sph::ImplicitBodySystem implicit_bodies;
+  implicit_bodies.bodies.resize(cylinder_count);
+  if (monolithic)
+    solver.set_implicit_bodies(&implicit_bodies);
   std::array<double, 2> film_wall_force{{0.0, 0.0}}; // x force of the films on the walls [N/m]
   long film_steps = 0;                               // steps with at least one film
   double smallest_gap = INFINITY;
@@ -335,38 +344,12 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     flow.wall_motions(t, motions);
     flow.cylinders.motions_at_step(motions, 2);
     sph::StepProblem problem;
-    {
-      dealii::TimerOutput::Scope scope(timer, "SPH fluid: rates");
-      problem = solver.evaluate(motions);
-    }
-    if (problem.ok) {
-      const double viscous_number = dt * solver.last_rates().max_viscous_rate;
-      if (step == first_step_of_run)
-        result.viscous_number_initial = viscous_number;
-      result.viscous_number_max = std::max(result.viscous_number_max, viscous_number);
-      if (scene.sph.implicit_viscosity) {
-        const sph::ImplicitViscousSummary& implicit = solver.last_implicit_viscous_step();
-        ++result.implicit_viscous_steps;
-        result.implicit_viscous_iterations += implicit.iterations;
-        result.implicit_viscous_iterations_max =
-            std::max(result.implicit_viscous_iterations_max, implicit.iterations);
-        result.implicit_viscous_residual_max =
-            std::max(result.implicit_viscous_residual_max, implicit.relative_residual);
-        if (!implicit.converged) {
-          std::ostringstream message;
-          message << "the implicit viscous solve did not converge (relative residual "
-                  << implicit.relative_residual << " after " << implicit.iterations
-                  << " iterations)";
-          problem = {false, message.str()};
-        }
-      }
-    }
-    if (problem.ok && cylinder_count > 0) {
-      // Loads at t_n: hydrodynamic (the pair forces' reaction), magnetic, contact.
+    if (cylinder_count > 0) {
+      // Loads at t_n that depend on the positions only: magnetic, contact, film.
       const auto& cylinders = flow.cylinders.cylinders();
       for (std::size_t k = 0; k < cylinder_count; ++k)
         centres[k] = {{cylinders[k].x, cylinders[k].y}};
-      const std::vector<CylinderLoad>* magnetic_loads = nullptr;
+      magnetic_loads = nullptr;
       if (magnetic.active()) {
         dealii::TimerOutput::Scope scope(timer, magnetic_stage);
         try {
@@ -416,14 +399,76 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       }
       smallest_gap =
           std::min({smallest_gap, contact_summary.min_pair_gap, contact_summary.min_wall_gap});
+      if (monolithic) {
+        // The cylinders' Newton-Euler rows of the implicit viscous step: everything but the
+        // fluid's load (and, with Contact/implicit, the contact, which is in R).
+        const double explicit_contact = implicit_contact ? 0.0 : 1.0;
+        for (std::size_t k = 0; k < cylinder_count; ++k) {
+          const sph::RigidCylinder& c = cylinders[k];
+          sph::ImplicitBody& body = implicit_bodies.bodies[k];
+          body.body = 2 + k;
+          body.free = {{!c.fixed && !c.hold_centre, !c.fixed && !c.hold_centre, !c.fixed}};
+          body.inertia = {{c.mass, c.mass, c.moment_of_inertia}};
+          body.velocity = {{c.fixed || c.hold_centre ? 0.0 : c.vx,
+                            c.fixed || c.hold_centre ? 0.0 : c.vy, c.omega}};
+          const double magnetic_force_x = magnetic_loads ? (*magnetic_loads)[k].force_x : 0.0;
+          const double magnetic_force_y = magnetic_loads ? (*magnetic_loads)[k].force_y : 0.0;
+          const double magnetic_torque = magnetic_loads ? (*magnetic_loads)[k].torque_z : 0.0;
+          body.external_load = {{magnetic_force_x + explicit_contact * contact[k][0] +
+                                     c.mass * solver.fluid().body_force_x,
+                                 magnetic_force_y + explicit_contact * contact[k][1] +
+                                     c.mass * solver.fluid().body_force_y,
+                                 magnetic_torque}};
+          body.rotational_damping = 2.0 * M_PI * scene.fluid.viscosity * c.radius * c.radius;
+          body.radius = c.radius;
+        }
+        implicit_bodies.resistance = implicit_contact          ? &body_implicit_load
+                                     : lubricated_gaps.empty() ? nullptr
+                                                               : &film_load;
+      }
+    }
+    if (problem.ok) {
+      dealii::TimerOutput::Scope scope(timer, "SPH fluid: rates");
+      problem = solver.evaluate(motions);
+    }
+    if (problem.ok) {
+      const double viscous_number = dt * solver.last_rates().max_viscous_rate;
+      if (step == first_step_of_run)
+        result.viscous_number_initial = viscous_number;
+      result.viscous_number_max = std::max(result.viscous_number_max, viscous_number);
+      if (scene.sph.implicit_viscosity) {
+        const sph::ImplicitViscousSummary& implicit = solver.last_implicit_viscous_step();
+        ++result.implicit_viscous_steps;
+        result.implicit_viscous_iterations += implicit.iterations;
+        result.implicit_viscous_iterations_max =
+            std::max(result.implicit_viscous_iterations_max, implicit.iterations);
+        result.implicit_viscous_residual_max =
+            std::max(result.implicit_viscous_residual_max, implicit.relative_residual);
+        if (!implicit.converged) {
+          std::ostringstream message;
+          message << "the implicit viscous solve did not converge (relative residual "
+                  << implicit.relative_residual << " after " << implicit.iterations
+                  << " iterations)";
+          problem = {false, message.str()};
+        }
+      }
+    }
+    if (problem.ok && cylinder_count > 0) {
+      const auto& cylinders = flow.cylinders.cylinders();
       for (std::size_t k = 0; k < cylinder_count; ++k) {
         const sph::BodyLoad& hydro = solver.body_loads()[2 + k];
         CylinderLoads& l = cylinder_loads[k];
         // Pair-force torque (Laplacian viscous form) + its traction correction at Omega^n.
+        // (monolithic: at the solve's omegabar = theta Omega^{n+1/2} + (1 - theta) Omega^{n-1/2})
+        const double theta = scene.sph.implicit_viscous_theta;
+        const double traction_omega =
+            monolithic ? theta * implicit_bodies.new_velocity[3 * k + 2] +
+                             (1.0 - theta) * implicit_bodies.bodies[k].velocity[2]
+                       : motions[2 + k].angular_velocity;
         l.hydrodynamic = {hydro.force_x, hydro.force_y,
-                          hydro.torque + sph::laplacian_traction_torque_correction(
-                                             scene.fluid.viscosity, scene.particles.radius,
-                                             motions[2 + k].angular_velocity)};
+                          hydro.torque +
+                              sph::laplacian_traction_torque_correction(
+                                  scene.fluid.viscosity, scene.particles.radius, traction_omega)};
         if (options.load_average_from >= 0 && t >= options.load_average_from) {
           accumulate(result.hydrodynamic_mean[k], l.hydrodynamic);
           if (t >= late_from)
@@ -493,6 +538,23 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
             l.hydrodynamic.force_y + l.magnetic.force_y + explicit_contact * l.contact.force_y +
                 mass * solver.fluid().body_force_y,
             l.hydrodynamic.torque + l.magnetic.torque};
+        if (monolithic && implicit_bodies.resistance) {
+          // the film and implicit contact at the solved q^{n+1/2} (backward Euler, as in the
+          // solve): the kick under total_loads gives the solved velocities up to the residual,
+          // with every load equal and opposite to its reaction
+          const sph::LinearResistance& r = *implicit_bodies.resistance;
+          const std::size_t unknowns = 3 * cylinder_count;
+          double linear[3];
+          for (std::size_t row = 0; row < 3; ++row) {
+            linear[row] = r.drive[3 * k + row];
+            for (std::size_t c = 0; c < unknowns; ++c)
+              linear[row] -=
+                  r.resistance[(3 * k + row) * unknowns + c] * implicit_bodies.new_velocity[c];
+          }
+          total_loads[k].force_x += linear[0];
+          total_loads[k].force_y += linear[1];
+          total_loads[k].torque += linear[2];
+        }
         const bool finite = std::isfinite(total_loads[k].force_x) &&
                             std::isfinite(total_loads[k].force_y) &&
                             std::isfinite(total_loads[k].torque);
@@ -599,7 +661,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       flow.wall_displacements(t, dt, displacements);
       if (cylinder_count > 0)
         flow.cylinders.advance(dt, total_loads, displacements, 2,
-                               implicit_contact          ? &body_implicit_load
+                               monolithic                ? nullptr // in total_loads
+                               : implicit_contact        ? &body_implicit_load
                                : lubricated_gaps.empty() ? nullptr
                                                          : &film_load);
       problem = solver.advance(dt, displacements, motions);
@@ -682,6 +745,11 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   summary.set("viscous_number_initial", result.viscous_number_initial)
       .set("viscous_number_max", result.viscous_number_max)
       .set("viscous_step", scene.sph.viscous_step())
+      .set("body_coupling", scene.sph.monolithic_body_coupling ? "monolithic" : "partitioned")
+      .set("transport_shift_time_s",
+           solver.fluid().transport_pressure > 0
+               ? (flow.transport_shift_time > 0 ? flow.transport_shift_time : dt)
+               : 0.0)
       .set("density_variation_max", result.density_variation_max);
   if (scene.sph.implicit_viscosity) {
     JsonObject implicit;

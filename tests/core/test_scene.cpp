@@ -124,6 +124,15 @@ TEST(Scene, BadInputNamesTheParameter) {
                           "SPH/viscous step=crank-nicolson"}),
             "");
   EXPECT_EQ(error_of("", {"SPH/viscous step=crank-nicolson"}), "");
+  // ... or with the bodies solved with the fluid, which needs an implicit viscous step
+  EXPECT_EQ(error_of("", {"Particles/centers=0.005,0.0125", "SPH/viscous step=crank-nicolson",
+                          "SPH/body coupling=monolithic"}),
+            "");
+  EXPECT_NE(error_of("", {"SPH/body coupling=monolithic"}).find("SPH/body coupling"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"SPH/body coupling=joint"}).find("body coupling"), std::string::npos);
+  EXPECT_NE(error_of("", {"SPH/transport shift time=1 s"}).find("transport shift time"),
+            std::string::npos);
   EXPECT_NE(
       error_of("", {"SPH/implicit viscous tolerance=0"}).find("SPH/implicit viscous tolerance"),
       std::string::npos);

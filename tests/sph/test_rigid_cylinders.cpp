@@ -2,6 +2,7 @@
 // coupling (momentum balance, rigidity) on a small channel.
 #include "sph/channel_lattice.h"
 #include "sph/contact_force.h"
+#include "sph/kernel.h"
 #include "sph/rigid_cylinders.h"
 #include "sph/wcsph_solver.h"
 
@@ -206,6 +207,9 @@ struct CylinderChannel {
   std::unique_ptr<WCSPHSolver> solver;
   std::unique_ptr<RigidCylinderDynamics> dynamics;
   double viscosity = 1e-2, rest_density = 1000;
+  // SPH/body coupling = monolithic: the cylinder's velocity solved with the fluid's
+  bool monolithic = false;
+  ImplicitBodySystem bodies;
 
   explicit CylinderChannel(bool implicit = false, double fluid_viscosity = 1e-2,
                            double cylinder_density = 1000, double theta = 1.0)
@@ -242,11 +246,32 @@ struct CylinderChannel {
       }
     return {{px, py}};
   }
+  // The cylinder's Newton-Euler rows for the next evaluate() (monolithic coupling): no other
+  // load and no traction correction, as the loads step() applies are the pair forces' alone.
+  void solve_cylinder_with_fluid() {
+    const RigidCylinder& c = dynamics->cylinders()[0];
+    bodies.bodies.assign(1, ImplicitBody{});
+    ImplicitBody& body = bodies.bodies[0];
+    body.body = 2;
+    body.free = {{true, true, true}};
+    body.inertia = {{c.mass, c.mass, c.moment_of_inertia}};
+    body.velocity = {{c.vx, c.vy, c.omega}};
+    body.radius = c.radius;
+    solver->set_implicit_bodies(&bodies);
+  }
+  // Adds the walls' impulse of the last step (kick: its length) to `impulse`.
+  void add_wall_impulse(double kick, std::array<double, 2>& impulse) const {
+    const auto& loads = solver->body_loads();
+    impulse[0] -= kick * (loads[0].force_x + loads[1].force_x);
+    impulse[1] -= kick * (loads[0].force_y + loads[1].force_y);
+  }
   void step(double dt, std::vector<RigidMotion>& motions,
             std::vector<RigidDisplacement>& displacements) {
     solver->set_time_step(dt);
     motions.assign(2, RigidMotion{});
     dynamics->motions_at_step(motions, 2);
+    if (monolithic)
+      solve_cylinder_with_fluid();
     ASSERT_TRUE(solver->evaluate(motions).ok);
     const BodyLoad& load = solver->body_loads()[2];
     displacements.assign(2, RigidDisplacement{});
@@ -270,21 +295,19 @@ TEST(FluidBodyCoupling, LinearMomentumOfFluidAndCylinderChangesOnlyByTheWallImpu
   auto momentum = [&]() { return channel.momentum(); };
   const auto initial = momentum();
   const double dt = channel.time_step();
-  double impulse_x = 0, impulse_y = 0;
+  std::array<double, 2> impulse{{0.0, 0.0}};
   std::vector<RigidMotion> motions;
   std::vector<RigidDisplacement> displacements;
   for (int n = 0; n < 200; ++n) {
     const double kick = n == 0 ? 0.5 * dt : dt; // the first kick is a half step
     // The walls' loads at t_n are known after evaluate(): take them inside step().
     channel.step(dt, motions, displacements);
-    const auto& loads = channel.solver->body_loads();
-    impulse_x -= kick * (loads[0].force_x + loads[1].force_x);
-    impulse_y -= kick * (loads[0].force_y + loads[1].force_y);
+    channel.add_wall_impulse(kick, impulse);
   }
   const auto final = momentum();
   const double scale = cylinder.mass * 2e-3;
-  EXPECT_NEAR((final[0] - initial[0] - impulse_x) / scale, 0.0, 1e-11);
-  EXPECT_NEAR((final[1] - initial[1] - impulse_y) / scale, 0.0, 1e-11);
+  EXPECT_NEAR((final[0] - initial[0] - impulse[0]) / scale, 0.0, 1e-11);
+  EXPECT_NEAR((final[1] - initial[1] - impulse[1]) / scale, 0.0, 1e-11);
   // The fluid really took momentum from the cylinder (the test is not vacuous).
   EXPECT_LT(cylinder.vx, 0.9 * 2e-3);
 }
@@ -313,15 +336,14 @@ TEST(FluidBodyCoupling, ImplicitViscousStepConservesMomentumAtFiveTimesTheViscou
     const double explicit_limit = 0.125 * h * h * channel.rest_density / channel.viscosity;
     const double dt = 5 * explicit_limit;
     ASSERT_LT(dt, 0.25 * h / 0.5); // still within the acoustic CFL limit
-    double impulse_x = 0, impulse_y = 0, max_speed = 0;
+    std::array<double, 2> impulse{{0.0, 0.0}};
+    double max_speed = 0;
     std::vector<RigidMotion> motions;
     std::vector<RigidDisplacement> displacements;
     for (int n = 0; n < 30; ++n) {
       const double kick = n == 0 ? 0.5 * dt : dt;
       channel.step(dt, motions, displacements);
-      const auto& loads = channel.solver->body_loads();
-      impulse_x -= kick * (loads[0].force_x + loads[1].force_x);
-      impulse_y -= kick * (loads[0].force_y + loads[1].force_y);
+      channel.add_wall_impulse(kick, impulse);
       const auto& summary = channel.solver->last_implicit_viscous_step();
       EXPECT_TRUE(summary.converged);
       EXPECT_GT(summary.iterations, 1u);
@@ -333,13 +355,165 @@ TEST(FluidBodyCoupling, ImplicitViscousStepConservesMomentumAtFiveTimesTheViscou
     }
     const auto final = momentum();
     const double scale = cylinder.mass * 2e-3;
-    EXPECT_NEAR((final[0] - initial[0] - impulse_x) / scale, 0.0, 1e-11);
-    EXPECT_NEAR((final[1] - initial[1] - impulse_y) / scale, 0.0, 1e-11);
+    EXPECT_NEAR((final[0] - initial[0] - impulse[0]) / scale, 0.0, 1e-11);
+    EXPECT_NEAR((final[1] - initial[1] - impulse[1]) / scale, 0.0, 1e-11);
     EXPECT_LT(cylinder.vx, 0.98 * 2e-3); // the heavy cylinder lost 4 % of its speed
     EXPECT_GT(cylinder.vx, 0.9 * 2e-3);
     // the fluid never moves faster than the cylinder's surface did
     EXPECT_LT(max_speed, std::hypot(2e-3, 1e-3) + 0.5 * channel.radius);
   }
+}
+
+TEST(FluidBodyCoupling, MonolithicBodyCouplingConservesMomentumWhereThePartitionedUpdateDiverges) {
+  // A neutrally buoyant cylinder launched through fluid of viscosity 5 Pa s at 5 times the
+  // explicit viscous limit. Its partitioned update (Newton-Euler after the fluid, under the
+  // loads at t_n) is beyond its stability limit dt 2 K a^2 / I < 2 and diverges (checked
+  // first). With its velocity solved with the fluid's (SPH/body coupling = monolithic,
+  // implicit_viscosity.h), for theta = 1 and 1/2: the momentum of fluid plus cylinder changes
+  // only by the walls' impulse, the kick under the reported loads gives the solved velocity
+  // (the body rows and the loads are the same pair terms), and the fluid takes the
+  // cylinder's momentum without overshoot.
+  const double density = 1000, v0x = 2e-3, v0y = 1e-3, omega0 = 0.5;
+  auto launch = [&](CylinderChannel& channel) {
+    auto& cylinder = channel.dynamics->cylinders()[0];
+    cylinder.vx = v0x;
+    cylinder.vy = v0y;
+    cylinder.omega = omega0;
+  };
+  auto time_step = [](const CylinderChannel& channel) {
+    const double h = 1.3 * channel.spacing;
+    return 5 * 0.125 * h * h * channel.rest_density / channel.viscosity;
+  };
+  {
+    CylinderChannel channel(/*implicit=*/true, /*viscosity=*/5.0, density);
+    launch(channel);
+    const double dt = time_step(channel);
+    const RigidCylinder& cylinder = channel.dynamics->cylinders()[0];
+    double coupling = 0;
+    bool diverged = false;
+    std::vector<RigidMotion> motions;
+    std::vector<RigidDisplacement> displacements;
+    for (int n = 0; n < 60 && !diverged; ++n) {
+      channel.solver->set_time_step(dt);
+      motions.assign(2, RigidMotion{});
+      channel.dynamics->motions_at_step(motions, 2);
+      if (!channel.solver->evaluate(motions).ok) {
+        diverged = true;
+        break;
+      }
+      const BodyLoad& load = channel.solver->body_loads()[2];
+      coupling = std::max(coupling, dt * 2 * load.viscous_coupling * cylinder.radius *
+                                        cylinder.radius / cylinder.moment_of_inertia);
+      displacements.assign(2, RigidDisplacement{});
+      channel.dynamics->advance(dt, {CylinderForce{load.force_x, load.force_y, load.torque}},
+                                displacements, 2);
+      diverged = !channel.solver->advance(dt, displacements, motions).ok ||
+                 !(std::abs(cylinder.omega) < 10 * omega0);
+    }
+    EXPECT_GT(coupling, 2.0);
+    EXPECT_TRUE(diverged);
+  }
+  for (const double theta : {1.0, 0.5}) {
+    SCOPED_TRACE("theta = " + std::to_string(theta));
+    CylinderChannel channel(/*implicit=*/true, /*viscosity=*/5.0, density, theta);
+    channel.monolithic = true;
+    launch(channel);
+    const auto& cylinder = channel.dynamics->cylinders()[0];
+    const auto initial = channel.momentum();
+    const double dt = time_step(channel);
+    std::array<double, 2> impulse{{0.0, 0.0}};
+    double max_speed = 0, max_omega = 0;
+    std::vector<RigidMotion> motions;
+    std::vector<RigidDisplacement> displacements;
+    for (int n = 0; n < 30; ++n) {
+      const double kick = n == 0 ? 0.5 * dt : dt;
+      channel.step(dt, motions, displacements);
+      channel.add_wall_impulse(kick, impulse);
+      EXPECT_TRUE(channel.solver->last_implicit_viscous_step().converged);
+      const std::vector<double>& solved = channel.bodies.new_velocity;
+      EXPECT_NEAR(cylinder.vx, solved[0], 1e-6 * v0x);
+      EXPECT_NEAR(cylinder.vy, solved[1], 1e-6 * v0x);
+      EXPECT_NEAR(cylinder.omega, solved[2], 1e-6 * omega0);
+      max_omega = std::max(max_omega, std::abs(cylinder.omega));
+      const ParticleArrays& p = channel.solver->particles();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.is_fluid(i))
+          max_speed = std::max(max_speed, std::hypot(p.vx[i], p.vy[i]));
+    }
+    const auto final = channel.momentum();
+    const double scale = cylinder.mass * v0x;
+    EXPECT_NEAR((final[0] - initial[0] - impulse[0]) / scale, 0.0, 1e-11);
+    EXPECT_NEAR((final[1] - initial[1] - impulse[1]) / scale, 0.0, 1e-11);
+    EXPECT_LT(cylinder.vx, 0.5 * v0x); // the fluid took most of its momentum
+    EXPECT_LE(max_omega, omega0);      // and its spin decays, no overshoot
+    EXPECT_LT(max_speed, std::hypot(v0x, v0y) + omega0 * channel.radius);
+  }
+}
+
+TEST(FluidBodyCoupling, MonolithicGhostVelocitiesMirrorTheSolvedBodyMotion) {
+  // After a monolithic step the ghost velocities of the cylinder's particles are Adami's
+  // no-slip mirror (wall_boundary.h) of the solved body velocity q^{n+1/2} and the new fluid
+  // velocities: w_j = v_b(r_j) - sum_f W_jf (u_f - v_b(r_f)) / sum_f W_jf, recomputed here
+  // over all pairs. This checks the rigid basis the solve uses for the ghosts,
+  // (1 + sum beta) V + omega x rho_j, against the boundary condition itself.
+  CylinderChannel channel(/*implicit=*/true, /*viscosity=*/5.0);
+  channel.monolithic = true;
+  auto& cylinder = channel.dynamics->cylinders()[0];
+  cylinder.vx = 2e-3;
+  cylinder.vy = -1e-3;
+  cylinder.omega = 0.8;
+  ParticleArrays& start = channel.solver->particles();
+  for (std::size_t i = 0; i < start.size(); ++i)
+    if (start.is_fluid(i)) // some shear flow, so that the fluid is not at rest
+      start.vx[i] = 0.2 * (start.y[i] - 0.5 * channel.height);
+  const double h = 1.3 * channel.spacing;
+  const double dt = 5 * 0.125 * h * h * channel.rest_density / channel.viscosity;
+  channel.solver->set_time_step(dt);
+  std::vector<RigidMotion> motions(2);
+  channel.dynamics->motions_at_step(motions, 2);
+  const RigidCylinder& c = cylinder;
+  channel.solve_cylinder_with_fluid();
+  ASSERT_TRUE(channel.solver->evaluate(motions).ok);
+  const std::vector<double>& q = channel.bodies.new_velocity;
+  EXPECT_GT(std::abs(q[2] - c.omega), 0.01 * c.omega); // the solve did change the motion
+  const ParticleArrays& p = channel.solver->particles();
+  const double kick = 0.5 * dt; // the first step's half kick
+  const WendlandC2 kernel(h);
+  const double L = channel.length, cx = motions[2].centre_x, cy = motions[2].centre_y;
+  auto periodic = [L](double dx) { return dx - L * std::round(dx / L); };
+  auto rigid = [&](double x, double y) { // v_b at the new body velocity
+    const double rx = periodic(x - cx), ry = y - cy;
+    return std::array<double, 2>{{q[0] - q[2] * ry, q[1] + q[2] * rx}};
+  };
+  double worst = 0, largest = 0;
+  int checked = 0;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    if (p.body[j] != 2)
+      continue;
+    double sum_w = 0, dev_x = 0, dev_y = 0;
+    for (std::size_t f = 0; f < p.size(); ++f) {
+      if (!p.is_fluid(f))
+        continue;
+      const double r = std::hypot(periodic(p.x[j] - p.x[f]), p.y[j] - p.y[f]);
+      if (!(r < kernel.support))
+        continue;
+      const double w = kernel.value(r);
+      const auto vb = rigid(p.x[f], p.y[f]);
+      dev_x += w * (p.vx[f] + kick * p.ax[f] - vb[0]); // u_f = v^{n-1/2} + k a
+      dev_y += w * (p.vy[f] + kick * p.ay[f] - vb[1]);
+      sum_w += w;
+    }
+    if (!(sum_w > 0))
+      continue;
+    const auto vb = rigid(p.x[j], p.y[j]);
+    const double wx = vb[0] - dev_x / sum_w, wy = vb[1] - dev_y / sum_w;
+    worst = std::max(worst, std::hypot(p.viscous_vx[j] - wx, p.viscous_vy[j] - wy));
+    largest = std::max(largest, std::hypot(wx, wy));
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(largest, 1e-3);
+  EXPECT_LT(worst, 1e-6 * largest);
 }
 
 TEST(FluidBodyCoupling, CylinderParticlesMoveRigidly) {

@@ -410,3 +410,63 @@ TEST(TransportVelocity, RelaxesADisorderedFluidTowardsAUniformDistribution) {
   EXPECT_LT(with_transport, 0.5);
   EXPECT_LT(with_transport, 0.6 * without);
 }
+
+TEST(TransportVelocity, ShiftTimeSetsTheShiftWhateverTheStep) {
+  // The particles move by dt (v + tau/2 b): with tau = dt (the default) the shift velocity
+  // grows with the step, with a fixed tau (FluidModel::transport_shift_time, SPH/transport
+  // shift time = explicit) it does not. One step of a jittered fluid at rest (v = 0 on the
+  // first kick up to dt/2 a), the displacement compared with dt (v^{1/2} + tau/2 b) per particle.
+  Box box = make_box();
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (std::size_t i = 0; i < box.particles.size(); ++i)
+    if (box.particles.is_fluid(i) && box.particles.y[i] > 4 * box.spacing &&
+        box.particles.y[i] < box.height - 4 * box.spacing) {
+      box.particles.x[i] += jitter(random) * box.spacing;
+      box.particles.y[i] += jitter(random) * box.spacing;
+    }
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 1e-3;
+  fluid.speed_of_sound = 0.3;
+  fluid.transport_pressure = 90;
+  const SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                                Kernel::wendland_c2};
+  auto largest_shift_speed = [&](double dt, double tau) -> double {
+    WCSPHSolver solver(box.particles, fluid, geometry, 2);
+    if (tau > 0)
+      solver.set_transport_shift_time(tau);
+    std::vector<RigidMotion> motions(2);
+    std::vector<RigidDisplacement> displacements(2);
+    EXPECT_TRUE(solver.evaluate(motions).ok);
+    const ParticleArrays before = solver.particles();
+    EXPECT_TRUE(solver.advance(dt, displacements, motions).ok);
+    const ParticleArrays& p = solver.particles();
+    const double shift_time = tau > 0 ? tau : dt;
+    double largest = 0, worst = 0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      if (!p.is_fluid(k))
+        continue;
+      const std::size_t i = k; // evaluate() sorted the arrays, advance() keeps their order
+      EXPECT_EQ(p.id[k], before.id[i]);
+      double dx = p.x[k] - before.x[i];
+      dx -= box.length * std::round(dx / box.length);
+      const double dy = p.y[k] - before.y[i];
+      const double expected_x = dt * (p.vx[k] + 0.5 * shift_time * before.transport_ax[i]);
+      const double expected_y = dt * (p.vy[k] + 0.5 * shift_time * before.transport_ay[i]);
+      worst = std::max(worst, std::hypot(dx - expected_x, dy - expected_y));
+      largest = std::max(largest, std::hypot(dx / dt - p.vx[k], dy / dt - p.vy[k]));
+    }
+    EXPECT_LT(worst, 1e-12 * box.spacing);
+    return largest;
+  };
+  const double dt = 1e-4, tau = 2.5e-5;
+  const double by_step = largest_shift_speed(dt, 0),
+               by_step_double = largest_shift_speed(2 * dt, 0);
+  const double fixed = largest_shift_speed(dt, tau),
+               fixed_double = largest_shift_speed(2 * dt, tau);
+  EXPECT_GT(by_step, 0.0);
+  EXPECT_NEAR(by_step_double / by_step, 2.0, 1e-9); // the shift velocity grows with dt
+  EXPECT_NEAR(fixed_double / fixed, 1.0, 1e-9);     // not with a fixed tau
+  EXPECT_NEAR(fixed / by_step, tau / dt, 1e-9);
+}

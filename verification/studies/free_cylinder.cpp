@@ -19,16 +19,25 @@ namespace {
 
 struct FreeCylinderCase {
   double a_over_dp;
-  double cell_over_a;              // H = L = cell_over_a x a
-  double background_pressure;      // p_b / (rho c^2) in the equation of state
-  bool transport_velocity;         // Adami et al. (2013), the default with cylinders
-  bool implicit_viscosity = false; // SPH/viscous step = implicit
+  double cell_over_a;                    // H = L = cell_over_a x a
+  double background_pressure;            // p_b / (rho c^2) in the equation of state
+  bool transport_velocity;               // Adami et al. (2013), the default with cylinders
+  std::string viscous_step = "explicit"; // SPH/viscous step
+  bool monolithic = false;               // SPH/body coupling = monolithic
+  std::string step_label() const { return viscous_step + (monolithic ? " (monolithic)" : ""); }
 };
 
 int run_free_cylinder(const StudyOptions& options) {
   std::vector<FreeCylinderCase> cases;
   if (options.quick)
-    cases = {{4, 8, 0, true}, {6, 8, 0, true}, {4, 8, 0, true, true}, {6, 8, 0, true, true}};
+    cases = {{4, 8, 0, true},
+             {6, 8, 0, true},
+             {4, 8, 0, true, "implicit"},
+             {6, 8, 0, true, "implicit"},
+             {4, 8, 0, true, "implicit", true},
+             {6, 8, 0, true, "implicit", true},
+             {4, 8, 0, true, "crank-nicolson", true},
+             {6, 8, 0, true, "crank-nicolson", true}};
   else {
     for (auto [r, cell] : {std::pair{4.0, 8.0},
                            {6.0, 8.0},
@@ -41,7 +50,7 @@ int run_free_cylinder(const StudyOptions& options) {
       cases.push_back({r, cell, 0, true});
     // the backward-Euler viscous step (dt from the CFL limit alone)
     for (double r : {4.0, 6.0, 8.0, 12.0, 16.0})
-      cases.push_back({r, 8.0, 0, true, true});
+      cases.push_back({r, 8.0, 0, true, "implicit"});
     // The former default and its variant: background pressure in the equation of state.
     for (double pb : {0.05, 0.02})
       for (auto [r, cell] : {std::pair{4.0, 8.0}, {6.0, 8.0}, {8.0, 8.0}, {4.0, 16.0}, {6.0, 16.0}})
@@ -73,7 +82,8 @@ int run_free_cylinder(const StudyOptions& options) {
          "Time/end strain=" + ResultsTable::number(end_strain),
          "SPH/background pressure=" + ResultsTable::number(c.background_pressure),
          std::string("SPH/transport velocity=") + (c.transport_velocity ? "on" : "off"),
-         std::string("SPH/viscous step=") + (c.implicit_viscosity ? "implicit" : "explicit")});
+         "SPH/viscous step=" + c.viscous_step,
+         std::string("SPH/body coupling=") + (c.monolithic ? "monolithic" : "partitioned")});
     RunOptions run_options;
     run_options.write_files = false;
     run_options.print = false;
@@ -87,7 +97,7 @@ int run_free_cylinder(const StudyOptions& options) {
                  ResultsTable::number(2.0 / c.cell_over_a, 4),
                  c.transport_velocity ? "1" : "0",
                  ResultsTable::number(c.background_pressure),
-                 c.implicit_viscosity ? "implicit" : "explicit",
+                 c.step_label(),
                  "nan",
                  ResultsTable::number(stokes_ratio.at(c.cell_over_a), 7),
                  "nan",
@@ -108,7 +118,7 @@ int run_free_cylinder(const StudyOptions& options) {
                ResultsTable::number(2.0 / c.cell_over_a, 4),
                c.transport_velocity ? "1" : "0",
                ResultsTable::number(c.background_pressure),
-               c.implicit_viscosity ? "implicit" : "explicit",
+               c.step_label(),
                ResultsTable::number(ratio, 5),
                ResultsTable::number(stokes_ratio.at(c.cell_over_a), 7),
                ResultsTable::number(100 * (ratio / stokes_ratio.at(c.cell_over_a) - 1), 3),
@@ -140,7 +150,9 @@ int run_free_cylinder(const StudyOptions& options) {
               "equation of state). background_pressure: SPH/background pressure with the "
               "transport velocity off (0.05 was the default before it). viscous_step: explicit, "
               "dt <= 0.125 h^2/nu; implicit, the backward-Euler viscous step "
-              "(sph/implicit_viscosity.h), dt from the acoustic CFL limit.");
+              "(sph/implicit_viscosity.h), crank-nicolson the theta = 1/2 one, dt from the "
+              "acoustic CFL limit; (monolithic): the cylinder's velocity solved with the "
+              "fluid's (SPH/body coupling), else updated after the fluid.");
   std::cerr << "wrote " << options.results_directory << "/free-cylinder.{csv,md}\n";
   return failures == 0 ? 0 : 1;
 }

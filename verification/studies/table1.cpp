@@ -33,11 +33,28 @@ struct Table1Case {
   double a_over_dp;
   bool implicit_viscosity = false; // SPH/viscous step = implicit (label suffix _implicit)
   bool implicit_contact = false;   // and Contact/implicit = true (suffix _implicit_contact)
+  // Crank-Nicolson (theta = 1/2) with SPH/body coupling = monolithic (suffix _cn_monolithic)
+  bool crank_nicolson_monolithic = false;
+  // and SPH/transport shift time = explicit (suffix _explicit_shift)
+  bool explicit_transport_shift = false;
   std::string label() const {
     std::ostringstream s;
-    s << magnetics << "_mn" << mason << "_a" << a_over_dp << (implicit_viscosity ? "_implicit" : "")
-      << (implicit_contact ? "_contact" : "");
+    s << magnetics << "_mn" << mason << "_a" << a_over_dp
+      << (crank_nicolson_monolithic ? "_cn_monolithic" : (implicit_viscosity ? "_implicit" : ""))
+      << (implicit_contact ? "_contact" : "")
+      << (explicit_transport_shift ? "_explicit_shift" : "");
     return s.str();
+  }
+  std::string viscous_step() const {
+    return crank_nicolson_monolithic ? "crank-nicolson"
+                                     : (implicit_viscosity ? "implicit" : "explicit");
+  }
+  // the table's viscous_step column
+  std::string viscous_step_label() const {
+    return viscous_step() +
+           (crank_nicolson_monolithic
+                ? (explicit_transport_shift ? " (monolithic, explicit shift)" : " (monolithic)")
+                : "");
   }
 };
 
@@ -58,6 +75,8 @@ int run_table1(const StudyOptions& options) {
         if (std::string(solver) == "fe") {
           cases.push_back({solver, mason, r, true, true});
           cases.push_back({solver, mason, r, true});
+          cases.push_back({solver, mason, r, true, false, true});
+          cases.push_back({solver, mason, r, true, false, true, true});
         }
         if (std::string(solver) == "fe" || r <= 12.5)
           cases.push_back({solver, mason, r, false});
@@ -88,7 +107,11 @@ int run_table1(const StudyOptions& options) {
       "the limit was 3); steady_reached: three "
       "successive windows within 2e-3. viscous_step: explicit, dt <= 0.0625 h^2/nu; implicit, "
       "the backward-Euler viscous step (sph/implicit_viscosity.h), dt from the acoustic CFL "
-      "and contact limits. contact_step: explicit, dt <= 0.2 sqrt(m/2k); implicit, the contact "
+      "and contact limits; crank-nicolson (monolithic): the theta = 1/2 step with the "
+      "cylinders' velocities solved with the fluid's (SPH/body coupling = monolithic); explicit "
+      "shift: the transport velocity's shift tau/2 b with the explicit step's tau instead of "
+      "the run's dt (SPH/transport shift time = explicit). "
+      "contact_step: explicit, dt <= 0.2 sqrt(m/2k); implicit, the contact "
       "force linearised in the body update (Contact/implicit, sph/contact_force.h), no contact "
       "limit. Runs one after the other on 2 threads. The full "
       "study's rows start at a/dp = 9 (the a/dp = 6 run is the quick row); a stopped run "
@@ -101,13 +124,17 @@ int run_table1(const StudyOptions& options) {
         const Table1Case& c = cases[k];
         const std::string directory =
             "build/verification/table1/" + c.label() + (options.quick ? "_quick" : "");
-        const std::vector<std::string> overrides = {
+        std::vector<std::string> overrides = {
             "Magnetics/solver=" + c.magnetics,
             "Magnetics/Mason number=" + ResultsTable::number(c.mason),
             "SPH/particles per radius=" + ResultsTable::number(c.a_over_dp),
-            std::string("SPH/viscous step=") + (c.implicit_viscosity ? "implicit" : "explicit"),
+            "SPH/viscous step=" + c.viscous_step(),
             std::string("Contact/implicit=") + (c.implicit_contact ? "true" : "false"),
             "Output/directory=" + directory};
+        if (c.crank_nicolson_monolithic)
+          overrides.push_back("SPH/body coupling=monolithic");
+        if (c.explicit_transport_shift)
+          overrides.push_back("SPH/transport shift time=explicit");
         Scene scene = read_scene("cases/table1_chain8.prm", overrides);
         RunOptions run_options;
         run_options.print = false;
@@ -135,7 +162,7 @@ int run_table1(const StudyOptions& options) {
         }
         const double strain = result.steps * result.time_step * scene.flow.shear_rate_amplitude;
         rows[k] = {c.magnetics,
-                   c.implicit_viscosity ? "implicit" : "explicit",
+                   c.viscous_step_label(),
                    c.implicit_contact ? "implicit" : "explicit",
                    ResultsTable::number(c.mason),
                    ResultsTable::number(c.a_over_dp),
