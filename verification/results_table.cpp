@@ -15,6 +15,12 @@ ResultsTable::ResultsTable(std::string name, std::vector<std::string> columns)
 void ResultsTable::add_row(const std::vector<std::string>& values) {
   if (values.size() != columns_.size())
     throw std::logic_error("ResultsTable " + name_ + ": wrong number of values");
+  for (const auto& value : values)
+    if (value.find_first_of(",\n") != std::string::npos) // the CSV is not quoted
+      throw std::logic_error("ResultsTable " + name_ +
+                             ": a value contains a comma or a line "
+                             "break: '" +
+                             value + "'");
   rows_.push_back(values);
 }
 
@@ -48,6 +54,14 @@ void ResultsTable::write(const std::string& directory, const std::string& title,
   // other variant (same columns), replace those of this one.
   std::vector<std::vector<std::string>> rows = rows_;
   const auto quick_column = std::find(columns_.begin(), columns_.end(), "quick");
+  // A row of the existing CSV that does not split into the columns (edited by hand) would be
+  // lost by the rewrite: refuse it.
+  auto check_row = [&](const std::vector<std::string>& values, const std::string& line) {
+    if (values.size() != columns_.size())
+      throw std::runtime_error(csv_path + ": a row has " + std::to_string(values.size()) +
+                               " fields where the header has " + std::to_string(columns_.size()) +
+                               ", not rewritten: " + line);
+  };
   std::vector<std::size_t> key;
   for (const auto& name : key_columns_) {
     const auto column = std::find(columns_.begin(), columns_.end(), name);
@@ -71,8 +85,8 @@ void ResultsTable::write(const std::string& directory, const std::string& title,
       std::vector<std::vector<std::string>> merged, fresh = rows_;
       while (std::getline(existing, line)) {
         auto values = split_csv_line(line);
-        if (values.size() != columns_.size() ||
-            (quick_column != columns_.end() && values[q] != rows_.front()[q]))
+        check_row(values, line);
+        if (quick_column != columns_.end() && values[q] != rows_.front()[q])
           continue;
         const auto rerun = std::find_if(fresh.begin(), fresh.end(),
                                         [&](const auto& row) { return same_case(row, values); });
@@ -96,7 +110,8 @@ void ResultsTable::write(const std::string& directory, const std::string& title,
       std::vector<std::vector<std::string>> kept;
       while (std::getline(existing, line)) {
         auto values = split_csv_line(line);
-        if (values.size() == columns_.size() && values[q] != this_variant)
+        check_row(values, line);
+        if (values[q] != this_variant)
           kept.push_back(values);
       }
       if (this_variant == "1") // full rows first, then the quick ones

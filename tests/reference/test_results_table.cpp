@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -54,3 +55,27 @@ TEST(ResultsTable, PartialRerunReplacesItsCasesAndKeepsTheOthers) {
 }
 
 } // namespace
+
+TEST(ResultsTable, ValuesThatWouldBreakTheCsvAreRejectedAndMalformedRowsNotDropped) {
+  // The CSV is not quoted: a comma inside a value splits its row, and the next rewrite used
+  // to drop the row silently (a viscous-step label "(monolithic, explicit shift)" lost two
+  // committed Table 1 rows). Such a value is refused when added, and a CSV that already has
+  // a row of the wrong width is refused, not rewritten without it.
+  const std::string directory =
+      (std::filesystem::temp_directory_path() / "magchain_results_table_malformed").string();
+  std::filesystem::remove_all(directory);
+  ResultsTable table("t", {"case", "value", "quick"});
+  EXPECT_THROW(table.add_row({"a, b", "1", "0"}), std::logic_error);
+  EXPECT_THROW(table.add_row({"a", "1\n2", "0"}), std::logic_error);
+  std::filesystem::create_directories(directory);
+  {
+    std::ofstream csv(directory + "/t.csv");
+    csv << "case,value,quick\nold,1,1\nbroken,label,2,1\n";
+  }
+  table.add_row({"new", "3", "0"});
+  EXPECT_THROW(table.write(directory, "T", "cmd", "notes"), std::runtime_error);
+  const auto lines = csv_lines(directory + "/t.csv");
+  ASSERT_EQ(lines.size(), 3u); // untouched
+  EXPECT_EQ(lines[2], "broken,label,2,1");
+  std::filesystem::remove_all(directory);
+}

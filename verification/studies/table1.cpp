@@ -53,7 +53,7 @@ struct Table1Case {
   std::string viscous_step_label() const {
     return viscous_step() +
            (crank_nicolson_monolithic
-                ? (explicit_transport_shift ? " (monolithic, explicit shift)" : " (monolithic)")
+                ? (explicit_transport_shift ? " (monolithic + explicit shift)" : " (monolithic)")
                 : "");
   }
 };
