@@ -115,12 +115,17 @@ void ImplicitViscousStep::ghost_linear_part(const ParticleArrays& p, const std::
   }
 }
 
+std::array<double, 2> ImplicitViscousStep::pair_lever(const ParticleArrays& p, std::size_t i,
+                                                      std::size_t j) const {
+  double dx = p.x[i] - p.x[j];
+  dx -= length_ * std::round(dx / length_);
+  return {{lever_x_[j] + 0.5 * dx, lever_y_[j] + 0.5 * (p.y[i] - p.y[j])}};
+}
+
 void ImplicitViscousStep::setup_bodies(const ParticleArrays& p,
                                        const std::vector<RigidMotion>& motions,
                                        const ImplicitBodySystem& bodies) {
   const std::size_t n = p.size();
-  bodies_ = &bodies;
-  body_count_ = bodies.bodies.size();
   slot_of_body_.assign(motions.size(), -1);
   for (std::size_t s = 0; s < body_count_; ++s) {
     const ImplicitBody& body = bodies.bodies[s];
@@ -175,7 +180,6 @@ void ImplicitViscousStep::apply_matrix(const ParticleArrays& p, const std::vecto
   const int threads = parallel ? omp_get_max_threads() : 1;
   if (bodies > 0)
     std::fill(body_scratch_.begin(), body_scratch_.begin() + 3 * bodies * threads, 0.0);
-  const double length = length_;
   ghost_linear_part(p, u, ghost_work_);
 #pragma omp parallel if (parallel)
   {
@@ -200,10 +204,7 @@ void ImplicitViscousStep::apply_matrix(const ParticleArrays& p, const std::vecto
           // the body row's pair term c (w_j - u_i), as force and torque / a
           const std::int32_t slot = body_slot_[j];
           const double fx = c[s] * (other[0] - u[2 * i]), fy = c[s] * (other[1] - u[2 * i + 1]);
-          double dx = p.x[i] - p.x[j];
-          dx -= length * std::round(dx / length);
-          const double lever_x = lever_x_[j] + 0.5 * dx;
-          const double lever_y = lever_y_[j] + 0.5 * (p.y[i] - p.y[j]);
+          const auto [lever_x, lever_y] = pair_lever(p, i, j);
           double* sum = body_sum + 3 * slot;
           sum[0] += fx;
           sum[1] += fy;
@@ -521,10 +522,7 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
             continue;
           const std::int32_t slot = body_slot_[j];
           const double a = bodies->bodies[slot].radius;
-          double dx = p.x[i] - p.x[j];
-          dx -= length * std::round(dx / length);
-          const double lever_x = lever_x_[j] + 0.5 * dx;
-          const double lever_y = lever_y_[j] + 0.5 * (p.y[i] - p.y[j]);
+          const auto [lever_x, lever_y] = pair_lever(p, i, j);
           double* sum = sums + 6 * slot;
           sum[0] += c[s] * ghost_x_[j];
           sum[1] += c[s] * ghost_y_[j];

@@ -122,9 +122,13 @@ private:
   // prescribed components: the identity.
   void apply_matrix(const ParticleArrays& p, const std::vector<double>& u, std::vector<double>& out,
                     double mass_scale, double viscous_scale);
-  // Per body component of a solved body: the rigid basis of the ghosts (set up by apply())
+  // Per particle of a solved body: its slot and the rigid basis of its ghost (called by
+  // apply(), which has set bodies_ and body_count_)
   void setup_bodies(const ParticleArrays& p, const std::vector<RigidMotion>& motions,
                     const ImplicitBodySystem& bodies);
+  // The pair-midpoint lever (r_j - c) + (r_i - r_j)/2 of fluid particle i and a particle j of a
+  // solved body (nearest periodic image)
+  std::array<double, 2> pair_lever(const ParticleArrays& p, std::size_t i, std::size_t j) const;
   // BiCGSTAB for A u = b (both components), u holding the first guess; returns the iterations
   unsigned int solve(const ParticleArrays& p, const std::vector<double>& b, std::vector<double>& u,
                      double tolerance, unsigned int max_iterations, double& relative_residual,

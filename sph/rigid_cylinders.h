@@ -67,6 +67,17 @@ struct CylinderForce {
 struct LinearResistance {
   std::vector<double> resistance; // R (3N x 3N, row-major) [N s/m^2, N s/m, N s]; R = R^T >= 0
   std::vector<double> drive;      // (3N) [N/m, N m/m]
+  /// Its load on cylinder k at the velocities q (3N): (drive - R q) rows 3k .. 3k + 2.
+  CylinderForce on_cylinder(std::size_t k, const std::vector<double>& q) const {
+    const std::size_t unknowns = drive.size();
+    double load[3];
+    for (std::size_t row = 0; row < 3; ++row) {
+      load[row] = drive[3 * k + row];
+      for (std::size_t c = 0; c < unknowns; ++c)
+        load[row] -= resistance[(3 * k + row) * unknowns + c] * q[c];
+    }
+    return {load[0], load[1], load[2]};
+  }
 };
 
 class RigidCylinderDynamics {

@@ -68,8 +68,6 @@ public:
                       const std::vector<RigidMotion>& motions_before);
 
   void set_time_step(double dt) { planned_dt_ = dt; }
-  /// tau of the transport velocity's shift dv~ = tau/2 b [s]; 0: the step dt.
-  void set_transport_shift_time(double tau) { fluid_.transport_shift_time = tau; }
   /// Bodies whose velocities the implicit viscous step solves with the fluid's (monolithic
   /// coupling, implicit_viscosity.h); nullptr: none. Read at every evaluate(), which writes
   /// their new velocities into it.

@@ -101,15 +101,6 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   fluid.implicit_viscous_theta = scene.sph.implicit_viscous_theta;
   fluid.implicit_viscous_tolerance = scene.sph.implicit_viscous_tolerance;
   fluid.body_force_x = scene.flow.body_force;
-  sph::SolverGeometry geometry;
-  geometry.length = scene.domain.length;
-  geometry.y_min = flow.lattice.y_min;
-  geometry.y_max = flow.lattice.y_max;
-  geometry.smoothing_length = flow.smoothing_length;
-  geometry.kernel = kernel;
-  flow.solver =
-      std::make_unique<sph::WCSPHSolver>(std::move(particles), fluid, geometry, flow.bodies);
-
   // Constant time step: acoustic CFL with the wall speed, and the viscous limit. The explicit
   // step (all limits) is also the transport shift's tau with SPH/transport shift time = explicit.
   const double h = flow.smoothing_length;
@@ -140,11 +131,18 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   // update) no contact limit
   const double dt = time_step(!scene.sph.implicit_viscosity, !scene.contact.implicit);
   flow.time_step = dt;
-  flow.solver->set_time_step(dt);
-  if (scene.sph.transport_shift_explicit_step && fluid.transport_pressure > 0) {
-    flow.transport_shift_time = time_step(true, true);
-    flow.solver->set_transport_shift_time(flow.transport_shift_time);
-  }
+  if (scene.sph.transport_shift_explicit_step && fluid.transport_pressure > 0)
+    fluid.transport_shift_time = time_step(true, true);
+  sph::SolverGeometry geometry;
+  geometry.length = scene.domain.length;
+  geometry.y_min = flow.lattice.y_min;
+  geometry.y_max = flow.lattice.y_max;
+  geometry.smoothing_length = flow.smoothing_length;
+  geometry.kernel = kernel;
+  flow.solver =
+      std::make_unique<sph::WCSPHSolver>(std::move(particles), fluid, geometry, flow.bodies);
+  flow.solver->set_time_step(flow.time_step);
+
   return flow;
 }
 

@@ -27,7 +27,6 @@ struct ChannelFlow {
   sph::RigidCylinderDynamics cylinders{{}, 1.0}; // bodies 2, 3, ...: Newton-Euler
   sph::ContactModel contact;                     // repulsion between cylinders and walls
   sph::LubricationModel lubrication;             // sub-grid film between cylinders and walls
-  double transport_shift_time = 0;               // tau of the transport shift [s] (0: dt)
   double contact_time_step = 0;                  // dt limit of the contact stiffness [s] (0: none)
 
   /// Rigid motions of the walls at time t (bodies 0 and 1).

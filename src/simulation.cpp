@@ -151,12 +151,13 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         << "  particles: " << result.particles << " (" << result.fluid_particles
         << " fluid), c = " << flow.speed_of_sound << " m/s, dt = " << dt
         << " s, steps = " << total_steps << ", threads = " << omp_get_max_threads() << "\n";
+    const double shift_time = solver.fluid().transport_shift_time; // 0: the step
     if (solver.fluid().transport_pressure > 0)
       log << "  transport velocity: p_t = " << solver.fluid().transport_pressure << " Pa ("
           << scene.sph.transport_pressure
           << " rho c_flow^2, c_flow = " << flow.transport_speed_of_sound << " m/s), shift time "
-          << (flow.transport_shift_time > 0 ? flow.transport_shift_time : dt)
-          << (flow.transport_shift_time > 0 ? " s (the explicit step)\n" : " s (the step)\n");
+          << (shift_time > 0 ? shift_time : dt)
+          << (shift_time > 0 ? " s (the explicit step)\n" : " s (the step)\n");
     if (scene.flow.body_force != 0)
       log << "  body force g = " << scene.flow.body_force
           << " m/s^2 along x (Poiseuille centreline speed g H^2/(8 nu) = "
@@ -483,14 +484,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
           l.lubrication = {};
         } else {
           // The film at t_n (reported; advance() applies it at q^{n+1/2}).
-          double film[3];
-          for (std::size_t r = 0; r < 3; ++r) {
-            film[r] = film_load.drive[3 * k + r];
-            for (std::size_t c = 0; c < 3 * cylinder_count; ++c)
-              film[r] -=
-                  film_load.resistance[(3 * k + r) * 3 * cylinder_count + c] * body_velocities[c];
-          }
-          l.lubrication = {film[0], film[1], film[2]};
+          l.lubrication = film_load.on_cylinder(k, body_velocities);
         }
         const double mass = cylinders[k].mass;
         {
@@ -542,18 +536,11 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
           // the film and implicit contact at the solved q^{n+1/2} (backward Euler, as in the
           // solve): the kick under total_loads gives the solved velocities up to the residual,
           // with every load equal and opposite to its reaction
-          const sph::LinearResistance& r = *implicit_bodies.resistance;
-          const std::size_t unknowns = 3 * cylinder_count;
-          double linear[3];
-          for (std::size_t row = 0; row < 3; ++row) {
-            linear[row] = r.drive[3 * k + row];
-            for (std::size_t c = 0; c < unknowns; ++c)
-              linear[row] -=
-                  r.resistance[(3 * k + row) * unknowns + c] * implicit_bodies.new_velocity[c];
-          }
-          total_loads[k].force_x += linear[0];
-          total_loads[k].force_y += linear[1];
-          total_loads[k].torque += linear[2];
+          const sph::CylinderForce linear =
+              implicit_bodies.resistance->on_cylinder(k, implicit_bodies.new_velocity);
+          total_loads[k].force_x += linear.force_x;
+          total_loads[k].force_y += linear.force_y;
+          total_loads[k].torque += linear.torque;
         }
         const bool finite = std::isfinite(total_loads[k].force_x) &&
                             std::isfinite(total_loads[k].force_y) &&
@@ -746,10 +733,11 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       .set("viscous_number_max", result.viscous_number_max)
       .set("viscous_step", scene.sph.viscous_step())
       .set("body_coupling", scene.sph.monolithic_body_coupling ? "monolithic" : "partitioned")
-      .set("transport_shift_time_s",
-           solver.fluid().transport_pressure > 0
-               ? (flow.transport_shift_time > 0 ? flow.transport_shift_time : dt)
-               : 0.0)
+      .set(
+          "transport_shift_time_s",
+          solver.fluid().transport_pressure > 0
+              ? (solver.fluid().transport_shift_time > 0 ? solver.fluid().transport_shift_time : dt)
+              : 0.0)
       .set("density_variation_max", result.density_variation_max);
   if (scene.sph.implicit_viscosity) {
     JsonObject implicit;

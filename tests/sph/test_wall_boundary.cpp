@@ -362,25 +362,39 @@ TEST(TransportVelocity, PerfectLatticeFeelsNoBackgroundPressure) {
   EXPECT_LT(lattice_disorder(solver, 90), 1e-12);
 }
 
+namespace {
+// A box of fluid at rest whose interior particles are jittered by up to 0.2 dp (uniform
+// density), and the fluid model of the transport-velocity tests with background pressure p_t.
+Box jittered_box(unsigned seed) {
+  Box box = make_box();
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (std::size_t i = 0; i < box.particles.size(); ++i)
+    if (box.particles.is_fluid(i) && box.particles.y[i] > 4 * box.spacing &&
+        box.particles.y[i] < box.height - 4 * box.spacing) {
+      box.particles.x[i] += jitter(random) * box.spacing;
+      box.particles.y[i] += jitter(random) * box.spacing;
+    }
+  return box;
+}
+
+FluidModel resting_fluid(double transport_pressure) {
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 1e-3;
+  fluid.speed_of_sound = 0.3;
+  fluid.transport_pressure = transport_pressure;
+  return fluid;
+}
+} // namespace
+
 TEST(TransportVelocity, RelaxesADisorderedFluidTowardsAUniformDistribution) {
   // Fluid at rest with jittered positions and uniform density: nothing drives the
   // particles without the transport velocity; with it the background pressure p_t moves
   // them towards a uniform arrangement (AHA 2013), at fixed momentum (no stress added).
   auto run = [](double transport_pressure) {
-    Box box = make_box();
-    std::mt19937 random(3);
-    std::uniform_real_distribution<double> jitter(-0.2, 0.2);
-    for (std::size_t i = 0; i < box.particles.size(); ++i)
-      if (box.particles.is_fluid(i) && box.particles.y[i] > 4 * box.spacing &&
-          box.particles.y[i] < box.height - 4 * box.spacing) {
-        box.particles.x[i] += jitter(random) * box.spacing;
-        box.particles.y[i] += jitter(random) * box.spacing;
-      }
-    FluidModel fluid;
-    fluid.rest_density = 1000;
-    fluid.viscosity = 1e-3;
-    fluid.speed_of_sound = 0.3;
-    fluid.transport_pressure = transport_pressure;
+    Box box = jittered_box(3);
+    const FluidModel fluid = resting_fluid(transport_pressure);
     SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
                             Kernel::wendland_c2};
     WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
@@ -416,26 +430,14 @@ TEST(TransportVelocity, ShiftTimeSetsTheShiftWhateverTheStep) {
   // grows with the step, with a fixed tau (FluidModel::transport_shift_time, SPH/transport
   // shift time = explicit) it does not. One step of a jittered fluid at rest (v = 0 on the
   // first kick up to dt/2 a), the displacement compared with dt (v^{1/2} + tau/2 b) per particle.
-  Box box = make_box();
-  std::mt19937 random(5);
-  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
-  for (std::size_t i = 0; i < box.particles.size(); ++i)
-    if (box.particles.is_fluid(i) && box.particles.y[i] > 4 * box.spacing &&
-        box.particles.y[i] < box.height - 4 * box.spacing) {
-      box.particles.x[i] += jitter(random) * box.spacing;
-      box.particles.y[i] += jitter(random) * box.spacing;
-    }
-  FluidModel fluid;
-  fluid.rest_density = 1000;
-  fluid.viscosity = 1e-3;
-  fluid.speed_of_sound = 0.3;
-  fluid.transport_pressure = 90;
+  const Box box = jittered_box(5);
+  const FluidModel fluid = resting_fluid(90);
   const SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
                                 Kernel::wendland_c2};
   auto largest_shift_speed = [&](double dt, double tau) -> double {
-    WCSPHSolver solver(box.particles, fluid, geometry, 2);
-    if (tau > 0)
-      solver.set_transport_shift_time(tau);
+    FluidModel shifted = fluid;
+    shifted.transport_shift_time = tau;
+    WCSPHSolver solver(box.particles, shifted, geometry, 2);
     std::vector<RigidMotion> motions(2);
     std::vector<RigidDisplacement> displacements(2);
     EXPECT_TRUE(solver.evaluate(motions).ok);
