@@ -6,6 +6,7 @@
 #include "scene.h"
 #include "simulation.h"
 #include "sweep.h"
+#include "windows_command.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -22,6 +23,8 @@ const char* usage_text =
     "       magchain forces CASE.prm [--solver fe|sph|both] [--set ...]\n"
     "       magchain fields CASE.prm [--output DIR] [--grid POINTS_PER_RADIUS] [--set ...]\n"
     "       magchain sweep SWEEP.prm [--jobs N] [--rank R --ranks S] [--gather] [--dry-run]\n"
+    "       magchain windows RUN_DIR [--window STRAIN] [--viscosity ETA0]   (sigma* per strain "
+    "window)\n"
     "       magchain parameters   (every scene parameter with its default and meaning)\n";
 
 struct CommandLine {
@@ -31,7 +34,8 @@ struct CommandLine {
   std::string output_directory;
   std::string solver;
   std::string resume_directory;
-  std::string grid; // fields: sample points per cylinder radius
+  std::string grid;                     // fields: sample points per cylinder radius
+  std::string window_strain, viscosity; // windows
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -56,6 +60,10 @@ CommandLine parse_command_line(int argc, char** argv) {
       line.solver = value(arg);
     else if (arg == "--grid")
       line.grid = value(arg);
+    else if (arg == "--window")
+      line.window_strain = value(arg);
+    else if (arg == "--viscosity")
+      line.viscosity = value(arg);
     else if (arg == "--resume")
       line.resume_directory = value(arg);
     else if (!arg.empty() && arg[0] == '-')
@@ -72,7 +80,7 @@ CommandLine parse_command_line(int argc, char** argv) {
     return line;
   }
   if (line.case_file.empty())
-    throw magchain::InputError("missing CASE.prm");
+    throw magchain::InputError(line.command == "windows" ? "missing RUN_DIR" : "missing CASE.prm");
   return line;
 }
 
@@ -106,6 +114,24 @@ int main(int argc, char** argv) {
     if (line.command == "forces") {
       const magchain::Scene scene = magchain::read_scene(line.case_file, line.overrides);
       return magchain::forces_command(scene, line.solver, std::cout);
+    }
+    if (line.command == "windows") {
+      auto positive = [](const std::string& text, const std::string& option) {
+        if (text.empty())
+          return 0.0;
+        std::size_t used = 0;
+        double value = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || !(value > 0))
+          throw magchain::InputError(option + " must be a positive number (got '" + text + "')");
+        return value;
+      };
+      return magchain::windows_command(line.case_file, positive(line.window_strain, "--window"),
+                                       positive(line.viscosity, "--viscosity"), std::cout);
     }
     if (line.command == "fields") {
       const magchain::Scene scene = magchain::read_scene(line.case_file, line.overrides);

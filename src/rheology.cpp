@@ -102,4 +102,38 @@ SteadyShearResult steady_shear(const std::vector<double>& strain, const std::vec
   return result;
 }
 
+std::vector<StrainWindow> strain_windows(const std::vector<double>& strain,
+                                         const std::vector<double>& stress, double shear_rate,
+                                         double viscosity, double window_strain) {
+  std::vector<StrainWindow> windows;
+  if (strain.empty() || !(window_strain > 0))
+    return windows;
+  // A row of stress.csv is the mean over the steps of its bin, at the bin's mean time, and
+  // the run's last, partial bin is not written: the rows of a run that ended on a window
+  // boundary stop up to two row spacings short of it.
+  const double covered =
+      strain.back() + (strain.size() > 1 ? 2 * (strain.back() - strain[strain.size() - 2]) : 0);
+  const std::size_t complete =
+      static_cast<std::size_t>(std::floor(covered / window_strain * (1 + 1e-12)));
+  windows.resize(complete);
+  std::vector<double> sums(complete, 0.0);
+  for (std::size_t k = 0; k < complete; ++k) {
+    windows[k].strain_begin = k * window_strain;
+    windows[k].strain_end = (k + 1) * window_strain;
+  }
+  for (std::size_t k = 0; k < strain.size(); ++k) {
+    if (strain[k] < 0)
+      continue;
+    const auto w = static_cast<std::size_t>(std::floor(strain[k] / window_strain));
+    if (w < complete) {
+      sums[w] += stress[k];
+      ++windows[w].samples;
+    }
+  }
+  const double scale = 1.0 / (shear_rate * viscosity);
+  for (std::size_t k = 0; k < complete; ++k)
+    windows[k].sigma_star = windows[k].samples ? sums[k] / windows[k].samples * scale : 0.0;
+  return windows;
+}
+
 } // namespace magchain

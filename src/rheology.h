@@ -45,6 +45,23 @@ struct SteadyShearResult {
   int windows = 0;
 };
 
+/// One strain window of a steady-shear run: sigma* = <sigma> / (gdot0 eta0) over the samples
+/// with strain_begin <= strain < strain_end.
+struct StrainWindow {
+  double strain_begin = 0, strain_end = 0;
+  double sigma_star = 0;
+  std::size_t samples = 0;
+};
+
+/// The complete windows [k w, (k + 1) w), k = 0, 1, ..., of the series (strain_k, sigma_k):
+/// the history of sigma*, aligned at zero strain so that runs of different length compare
+/// window by window. The last, incomplete window is left out; a window counts as complete
+/// when the series reaches to within two sample spacings of its end (the binned rows of
+/// stress.csv stop that short of the run's end).
+std::vector<StrainWindow> strain_windows(const std::vector<double>& strain,
+                                         const std::vector<double>& stress, double shear_rate,
+                                         double viscosity, double window_strain);
+
 /// Window averages of sigma over strain windows of `window_strain`; settled when the
 /// last three differ pairwise (successively) by less than `tolerance` (relative).
 SteadyShearResult steady_shear(const std::vector<double>& strain, const std::vector<double>& stress,

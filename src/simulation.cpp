@@ -724,6 +724,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   summary.set("fluid_particles", static_cast<long>(result.fluid_particles));
   summary.set("particle_spacing", flow.spacing)
       .set("H_over_dp", static_cast<long>(flow.lattice.cells_y));
+  summary.set("fluid_viscosity", scene.fluid.viscosity);
   summary.set("speed_of_sound", flow.speed_of_sound).set("time_step", dt);
   summary.set("transport_pressure", solver.fluid().transport_pressure);
   if (scene.flow.body_force != 0)
@@ -832,6 +833,14 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     summary.set("sigma_star", result.steady.sigma_star);
     summary.set("sigma_star_previous_window", result.steady.previous_window);
     summary.set("steady_state_reached", result.steady.settled);
+    // the history of sigma*, window by window from zero strain (`magchain windows` reads
+    // the same from stress.csv, also for other window lengths)
+    std::vector<double> history;
+    for (const StrainWindow& w :
+         strain_windows(result.strain, mean_stress, scene.flow.shear_rate_amplitude,
+                        scene.fluid.viscosity, scene.rheology.steady_window_strain))
+      history.push_back(w.sigma_star);
+    summary.set("sigma_star_windows", history);
   }
   // A resumed run reports the wall time of all its parts.
   result.wall_time_s =

@@ -94,3 +94,57 @@ TEST(CommandLine, UnstableRunStopsWithWhereAndWhenAndKeepsOutputs) {
   EXPECT_TRUE(std::filesystem::exists(directory / "stress.csv"));
   EXPECT_TRUE(std::filesystem::exists(directory / "particles.xmf"));
 }
+
+TEST(CommandLine, WindowsCommandGivesTheSteadyRunsSigmaStarHistory) {
+  // A Newtonian fluid in steady shear from the linear profile: sigma* = 1 in every window
+  // (to the coarse resolution's error), the same windows as summary.json's.
+  const auto directory = std::filesystem::temp_directory_path() / "magchain_cli_windows";
+  std::filesystem::remove_all(directory);
+  const Outcome outcome =
+      run("run " + newtonian_case + coarse +
+          " --set Flow/mode=steady --set \"Time/end strain=1\" --output " + directory.string());
+  ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+  const Outcome windows = run("windows " + directory.string());
+  ASSERT_EQ(windows.exit_code, 0) << windows.output;
+  std::istringstream csv(windows.output);
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("windows: 2 complete windows of 0.5 strain", 0), 0u) << line; // stderr
+  std::getline(csv, line);
+  EXPECT_EQ(line, "strain_begin,strain_end,sigma_star,change,samples");
+  std::vector<double> sigma_star;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    double begin, end, value;
+    char comma;
+    row >> begin >> comma >> end >> comma >> value;
+    EXPECT_NEAR(begin, 0.5 * sigma_star.size(), 1e-12) << line;
+    sigma_star.push_back(value);
+  }
+  ASSERT_EQ(sigma_star.size(), 2u) << windows.output;
+  for (double value : sigma_star)
+    EXPECT_NEAR(value, 1.0, 0.05);
+  const std::string summary = read_file(directory / "summary.json");
+  const auto key = summary.find("\"sigma_star_windows\"");
+  ASSERT_NE(key, std::string::npos) << summary;
+  std::istringstream list(summary.substr(summary.find('[', key) + 1));
+  for (double value : sigma_star) {
+    double from_summary;
+    char separator;
+    list >> from_summary >> separator;
+    EXPECT_NEAR(from_summary, value, 1e-5 * value);
+  }
+  // Quarter-strain windows: twice as many.
+  const Outcome quarters = run("windows " + directory.string() + " --window 0.25");
+  EXPECT_EQ(std::count(quarters.output.begin(), quarters.output.end(), '\n'), 6) << quarters.output;
+  // Bad input: one line, exit code 2, naming what is wrong.
+  for (const auto& [arguments, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"windows " + directory.string() + " --window -1", "--window"},
+           {"windows /nonexistent", "stress.csv"},
+           {"windows " + directory.string() + " --viscosity x", "--viscosity"}}) {
+    const Outcome bad = run(arguments);
+    EXPECT_EQ(bad.exit_code, 2) << arguments << "\n" << bad.output;
+    EXPECT_NE(bad.output.find(expected), std::string::npos) << bad.output;
+    EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
+  }
+}

@@ -88,6 +88,44 @@ TEST(HarmonicFit, RecoversModulusPhaseAndHarmonics) {
   EXPECT_NEAR(fit.mean, 0.7, 1e-10);
 }
 
+TEST(StrainWindows, MeansOfCompleteWindowsFromZeroStrain) {
+  // sigma = eta0 gdot0 (1 + strain): the mean over [k w, (k + 1) w) is 1 + (k + 1/2) w in
+  // units of eta0 gdot0 (samples at the centres of 1800 equal sub-intervals, 500 per window).
+  const double eta0 = 2.0, gdot0 = 0.5, w = 0.5;
+  std::vector<double> strain, stress;
+  const int n = 1800;
+  const double end = 1.8; // three complete windows, the fourth cut off
+  for (int k = 0; k < n; ++k) {
+    strain.push_back((k + 0.5) * end / n);
+    stress.push_back(eta0 * gdot0 * (1 + strain.back()));
+  }
+  const auto windows = magchain::strain_windows(strain, stress, gdot0, eta0, w);
+  ASSERT_EQ(windows.size(), 3u);
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    EXPECT_DOUBLE_EQ(windows[k].strain_begin, k * w);
+    EXPECT_DOUBLE_EQ(windows[k].strain_end, (k + 1) * w);
+    EXPECT_NEAR(windows[k].sigma_star, 1 + (k + 0.5) * w, 1e-12);
+    EXPECT_NEAR(static_cast<double>(windows[k].samples), w / end * n, 1.0);
+  }
+  // Ending on a window boundary, the windows are the steady criterion's (which counts them
+  // back from the end and includes the end point: one sample of 500 more, hence 2e-3).
+  std::vector<double> strain_to_boundary, stress_to_boundary;
+  for (std::size_t k = 0; k < strain.size(); ++k)
+    if (strain[k] < 1.5) {
+      strain_to_boundary.push_back(strain[k]);
+      stress_to_boundary.push_back(stress[k]);
+    }
+  strain_to_boundary.push_back(1.5);
+  stress_to_boundary.push_back(eta0 * gdot0 * 2.5);
+  const auto steady =
+      magchain::steady_shear(strain_to_boundary, stress_to_boundary, gdot0, eta0, w, 2e-3);
+  const auto to_boundary =
+      magchain::strain_windows(strain_to_boundary, stress_to_boundary, gdot0, eta0, w);
+  ASSERT_EQ(to_boundary.size(), 3u);
+  EXPECT_NEAR(to_boundary.back().sigma_star, steady.sigma_star, 2e-3);
+  EXPECT_NEAR(to_boundary[1].sigma_star, steady.previous_window, 2e-3);
+}
+
 namespace {
 magchain::RunResult coarse_saos(double reynolds, int cells_across, const std::string& extra = "") {
   const double dp = H / cells_across;

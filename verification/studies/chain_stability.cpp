@@ -26,7 +26,7 @@ int run_chain_stability(const StudyOptions& options) {
   // explicit; implicit viscous step; implicit viscous step and implicit contact (no contact
   // limit on dt, which binds in strong fields)
   std::vector<Case> cases;
-  for (const auto [implicit_viscosity, implicit_contact] :
+  for (const auto& [implicit_viscosity, implicit_contact] :
        {std::pair{false, false}, {true, false}, {true, true}})
     for (auto [mason, chi] : {std::pair{0.005, 1.0}, {0.016, 10.0}, {0.005, 10.0}})
       cases.push_back({mason, chi, implicit_viscosity, implicit_contact});
