@@ -315,17 +315,7 @@ void print_forces(const Scene& scene, const FieldComparison& c, std::ostream& ou
 } // namespace
 
 double parse_grid_option(const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !(value > 0) || !std::isfinite(value))
-    throw InputError("--grid must be a number > 0 (sample points per cylinder radius), got '" +
-                     text + "'");
-  return value;
+  return positive_option("--grid", text, "sample points per cylinder radius");
 }
 
 int fields_command(const Scene& scene, const FieldComparisonOptions& options, std::ostream& out) {

@@ -116,22 +116,15 @@ int main(int argc, char** argv) {
       return magchain::forces_command(scene, line.solver, std::cout);
     }
     if (line.command == "windows") {
-      auto positive = [](const std::string& text, const std::string& option) {
-        if (text.empty())
-          return 0.0;
-        std::size_t used = 0;
-        double value = 0;
-        try {
-          value = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != text.size() || !(value > 0))
-          throw magchain::InputError(option + " must be a positive number (got '" + text + "')");
-        return value;
-      };
-      return magchain::windows_command(line.case_file, positive(line.window_strain, "--window"),
-                                       positive(line.viscosity, "--viscosity"), std::cout);
+      const double window_strain =
+          line.window_strain.empty()
+              ? 0.0
+              : magchain::positive_option("--window", line.window_strain, "strain per window");
+      const double viscosity =
+          line.viscosity.empty()
+              ? 0.0
+              : magchain::positive_option("--viscosity", line.viscosity, "eta0 in Pa s");
+      return magchain::windows_command(line.case_file, window_strain, viscosity, std::cout);
     }
     if (line.command == "fields") {
       const magchain::Scene scene = magchain::read_scene(line.case_file, line.overrides);

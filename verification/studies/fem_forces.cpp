@@ -147,7 +147,7 @@ void free_space_case(Table& t, const std::string& test, const std::string& confi
       continue;
     const auto& loads = formula == fem::ForceFormula::volume ? r.volume_loads : r.surface_loads;
     std::size_t k;
-    Row row{test, configuration, chi, gap, degree, h};
+    Row row{test, configuration, chi, gap, degree, h, {}, {}};
     row.formula = formula == fem::ForceFormula::volume ? "volume" : "surface";
     row.error = vector_error(loads, ref, k);
     row.quantity = "norm F cyl " + std::to_string(k + 1);
