@@ -350,6 +350,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       const auto& cylinders = flow.cylinders.cylinders();
       for (std::size_t k = 0; k < cylinder_count; ++k)
         centres[k] = {{cylinders[k].x, cylinders[k].y}};
+      contact_summary = sph::contact_forces(centres, scene.particles.radius, scene.domain.length,
+                                            scene.domain.height, flow.contact, contact);
       magnetic_loads = nullptr;
       if (magnetic.active()) {
         dealii::TimerOutput::Scope scope(timer, magnetic_stage);
@@ -358,11 +360,18 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
         } catch (const std::exception& error) {
           // e.g. no valid mesh for this configuration: stop like an unstable run (the
           // summary and everything written so far are kept)
-          problem = {false, "magnetic solve failed: " + one_line(error.what())};
+          std::ostringstream message;
+          message << "magnetic solve failed: " << one_line(error.what());
+          const double gap = std::min(contact_summary.min_pair_gap, contact_summary.min_wall_gap);
+          if (gap <= 0)
+            message << " (the cylinders touch, smallest gap " << gap
+                    << " m = " << gap / flow.spacing
+                    << " dp: the contact force did not hold them apart "
+                    << "against the magnetic attraction; see Contact/strength, Contact/range "
+                       "and Contact/implicit)";
+          problem = {false, message.str()};
         }
       }
-      contact_summary = sph::contact_forces(centres, scene.particles.radius, scene.domain.length,
-                                            scene.domain.height, flow.contact, contact);
       sph::find_lubricated_gaps(centres, scene.particles.radius, scene.domain.length,
                                 scene.domain.height, flow.lubrication, lubricated_gaps);
       film_wall_force = {{0.0, 0.0}};

@@ -148,3 +148,22 @@ TEST(CommandLine, WindowsCommandGivesTheSteadyRunsSigmaStarHistory) {
     EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
   }
 }
+
+TEST(CommandLine, CylindersPulledIntoContactStopTheRunWithTheContactNamed) {
+  // Two chi = 10 cylinders a/18.75 apart at Mn = 0.005 with a contact force 1e5 times too
+  // weak: the attraction closes the gap within tens of steps, the FE mesh cannot be made,
+  // and the run stops (exit 3) saying that the contact force did not hold the gap.
+  const auto directory = std::filesystem::temp_directory_path() / "magchain_cli_contact";
+  std::filesystem::remove_all(directory);
+  const Outcome outcome =
+      run("run " + std::string(MAGCHAIN_SOURCE_DIR) + "/cases/table1_chain8.prm" +
+          " --set \"Particles/chain cylinders=2\" --set \"SPH/particles per radius=4\""
+          " --set \"Magnetics/Mason number=0.005\" --set \"Particles/susceptibility=10\""
+          " --set \"Contact/strength=0.001\" --set \"Time/end strain=0.2\" --output " +
+          directory.string());
+  EXPECT_EQ(outcome.exit_code, 3) << outcome.output;
+  EXPECT_NE(outcome.output.find("the contact force did not hold them apart"), std::string::npos)
+      << outcome.output;
+  EXPECT_NE(read_file(directory / "summary.json").find("\"status\": \"unstable\""),
+            std::string::npos);
+}
