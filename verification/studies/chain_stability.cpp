@@ -9,6 +9,7 @@
 #include "verification/results_table.h"
 #include "verification/study.h"
 
+#include <cmath>
 #include <iostream>
 
 namespace magchain::verification {
@@ -52,8 +53,9 @@ int run_chain_stability(const StudyOptions& options) {
   const double strain = options.quick ? 0.5 : 2.0;
   ResultsTable table("chain-stability",
                      {"mason", "chi", "re_p", "a_over_dp", "viscous_step", "contact_step", "strain",
-                      "completed", "failure", "tilt_deg", "smallest_gap_over_dp", "speed_of_sound",
-                      "time_step", "wall_time_s", "quick"});
+                      "completed", "failure", "tilt_deg", "smallest_gap_over_dp",
+                      "largest_bond_gap_over_a", "speed_of_sound", "time_step", "wall_time_s",
+                      "quick"});
   table.keep_other_cases({"mason", "chi", "re_p", "viscous_step", "contact_step"});
   std::vector<std::vector<std::string>> rows(cases.size());
   const std::string command =
@@ -69,7 +71,10 @@ int run_chain_stability(const StudyOptions& options) {
         "cases/table1_chain8.prm (a/dp = 6, FE magnetics, contact range a/18.75 and strength "
         "100) with Mn and chi changed; completed = 1: the run reached the end strain "
         "(the chain held or broke up physically), 0: it stopped with the message in "
-        "failure. re_p: Fluid/particle Reynolds number (Table 1: 0.00625; set through the "
+        "failure. largest_bond_gap_over_a: the largest surface gap between cylinders that "
+        "were neighbours in the initial chain, at the end, in radii (the chain has broken "
+        "where it exceeds the contact range a/18.75 = 0.053 a by far). re_p: Fluid/particle "
+        "Reynolds number (Table 1: 0.00625; set through the "
         "density, the cylinders neutrally buoyant). viscous_step: explicit (dt <= 0.0625 "
         "h^2/nu), implicit (the backward-Euler viscous step, sph/implicit_viscosity.h; dt from "
         "the acoustic CFL and contact limits) or crank-nicolson (monolithic): the implicit "
@@ -98,6 +103,16 @@ int run_chain_stability(const StudyOptions& options) {
         RunOptions run_options;
         run_options.print = false;
         const RunResult r = simulate(scene, run_options);
+        // the chain's bonds at the end: cylinders k and k + 1 started as neighbours
+        double largest_bond_gap = 0;
+        for (std::size_t k = 0; k + 1 < r.cylinders.size(); ++k) {
+          const auto& p = r.cylinders[k];
+          const auto& q = r.cylinders[k + 1];
+          double dx = q.x - p.x;
+          dx -= scene.domain.length * std::round(dx / scene.domain.length);
+          largest_bond_gap =
+              std::max(largest_bond_gap, std::hypot(dx, q.y - p.y) - p.radius - q.radius);
+        }
         std::lock_guard<std::mutex> lock(mutex);
         std::string failure = r.failure;
         for (char& ch : failure)
@@ -114,6 +129,9 @@ int run_chain_stability(const StudyOptions& options) {
                    failure.empty() ? "-" : failure,
                    ResultsTable::number(r.chain.tilt_deg, 4),
                    ResultsTable::number(r.smallest_gap / scene.particle_spacing(), 3),
+                   r.cylinders.empty()
+                       ? "-"
+                       : ResultsTable::number(largest_bond_gap / scene.particles.radius, 3),
                    ResultsTable::number(r.speed_of_sound, 4),
                    ResultsTable::number(r.time_step, 4),
                    ResultsTable::number(r.wall_time_s, 4),
