@@ -850,6 +850,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
                         scene.fluid.viscosity, scene.rheology.steady_window_strain))
       history.push_back(w.sigma_star);
     summary.set("sigma_star_windows", history);
+    summary.set("sigma_star_window_strain", scene.rheology.steady_window_strain);
   }
   // A resumed run reports the wall time of all its parts.
   result.wall_time_s =

@@ -33,8 +33,6 @@ std::string summary_text(const std::string& json, const std::string& key) {
 
 int windows_command(const std::string& run_directory, double window_strain, double viscosity,
                     std::ostream& csv) {
-  if (window_strain <= 0)
-    window_strain = 0.5;
   const std::string stress_path = run_directory + "/stress.csv";
   std::ifstream in(stress_path);
   std::string line;
@@ -51,6 +49,11 @@ int windows_command(const std::string& run_directory, double window_strain, doub
     throw InputError("windows: " + run_directory +
                      " is an oscillatory (SAOS) run; strain "
                      "windows are for steady shear");
+  if (window_strain <= 0) { // the run's Rheology/steady window strain, else its default
+    window_strain = summary_number(summary, "sigma_star_window_strain");
+    if (!(window_strain > 0))
+      window_strain = 0.5;
+  }
   if (viscosity <= 0) {
     viscosity = summary_number(summary, "fluid_viscosity");
     if (!(viscosity > 0))

@@ -10,8 +10,9 @@
 
 namespace magchain {
 
-/// window_strain <= 0: the run's Rheology/steady window strain is not known from the
-/// files, so 0.5 (the default) is used; viscosity <= 0: eta0 from RUN_DIR/summary.json.
+/// window_strain <= 0: the run's Rheology/steady window strain (summary.json's
+/// sigma_star_window_strain; 0.5, the default, for a run without it); viscosity <= 0: eta0
+/// from RUN_DIR/summary.json (fluid_viscosity).
 int windows_command(const std::string& run_directory, double window_strain, double viscosity,
                     std::ostream& csv);
 

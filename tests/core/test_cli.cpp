@@ -134,9 +134,17 @@ TEST(CommandLine, WindowsCommandGivesTheSteadyRunsSigmaStarHistory) {
     list >> from_summary >> separator;
     EXPECT_NEAR(from_summary, value, 1e-5 * value);
   }
-  // Quarter-strain windows: twice as many.
+  // Quarter-strain windows: twice as many, also when the run's own window strain says so.
   const Outcome quarters = run("windows " + directory.string() + " --window 0.25");
   EXPECT_EQ(std::count(quarters.output.begin(), quarters.output.end(), '\n'), 6) << quarters.output;
+  const std::string window_key = "\"sigma_star_window_strain\": 0.5";
+  const auto window_entry = summary.find(window_key);
+  ASSERT_NE(window_entry, std::string::npos) << summary;
+  std::ofstream(directory / "summary.json")
+      << summary.substr(0, window_entry) << "\"sigma_star_window_strain\": 0.25"
+      << summary.substr(window_entry + window_key.size());
+  const Outcome own = run("windows " + directory.string());
+  EXPECT_EQ(std::count(own.output.begin(), own.output.end(), '\n'), 6) << own.output;
   // Bad input: one line, exit code 2, naming what is wrong.
   for (const auto& [arguments, expected] : std::vector<std::pair<std::string, std::string>>{
            {"windows " + directory.string() + " --window -1", "--window"},
