@@ -364,11 +364,12 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
           message << "magnetic solve failed: " << one_line(error.what());
           const double gap = std::min(contact_summary.min_pair_gap, contact_summary.min_wall_gap);
           if (gap <= 0)
-            message << " (the cylinders touch, smallest gap " << gap
+            // why they closed is not known here: a contact force too weak for the
+            // attraction, or a wrong magnetic force (verify chain-stability saw one)
+            message << " (a cylinder touches another or a wall, smallest gap " << gap
                     << " m = " << gap / flow.spacing
-                    << " dp: the contact force did not hold them apart "
-                    << "against the magnetic attraction; see Contact/strength, Contact/range "
-                       "and Contact/implicit)";
+                    << " dp: the contact force did not hold them apart; see Contact/strength, "
+                       "Contact/range and Contact/implicit)";
           problem = {false, message.str()};
         }
       }
