@@ -204,6 +204,7 @@ struct MagnetostaticSolver::Impl {
   // mesh reuse: centres (mesh frame) when the mesh was generated and now
   std::vector<std::array<double, 2>> generated_centers;
   bool has_mesh = false;
+  double generated_force_difference = 0; // of the first solve on the current mesh
   // finer stages of the current solve() (setup, solve), merged into its wall_times
   std::map<std::string, double> substages;
   Timer substage_timer;
@@ -472,10 +473,21 @@ struct MagnetostaticSolver::Impl {
     data_out.write_vtu(out);
   }
 
-  // Moves every vertex by u(x) = sum_i d_i g_i(x), g_i the force cut-off (sum_i g_i <= 1)
-  // (1 on and inside circle i, 0 on the others, the walls and the periodic cut, which
-  // therefore stays straight and matched to its image).
-  void move_mesh(const std::vector<std::array<double, 2>>& new_centers) {
+  // Mesh motion. Every vertex is placed at x = X + sum_i g_i(X) (c_i - c_i,0), with X its
+  // position and c_i,0 the centres when the mesh was generated (or last refined), and g_i the
+  // force cut-off (sum_i g_i <= 1; 1 on and inside circle i, 0 on the others, the walls and
+  // the periodic cut, which therefore stays straight and matched to its image). The weights
+  // g_i(X) are computed once per mesh, so the moved mesh depends on the current centres
+  // only. Moving it step by step instead (x += sum_i g_i(x) delta c_i at the current x) is
+  // path dependent: across a gap of width g the weights change by O(1) over g, so each
+  // back-and-forth slide of cylinders by delta ~ g shifts the gap's vertices by ~delta^2 / g,
+  // and over many solves they drift until cells fold (a Table 1 chain at Mn = 0.005,
+  // chi = 10, gaps a/51: after 153 moves, the forces came out 20 times too large).
+  std::vector<Point<2>> move_origin;                                      // X per vertex
+  std::vector<std::vector<std::pair<unsigned int, double>>> move_weights; // (i, g_i(X))
+  std::vector<std::array<double, 2>> move_origin_centers;                 // c_i,0
+
+  void compute_move_weights() {
     double clearance = 1e300;
     if (periodic())
       for (const auto& c : mesh.centers)
@@ -485,29 +497,48 @@ struct MagnetostaticSolver::Impl {
         std::min(options.cutoff_width * problem.radius, 0.9 * std::max(clearance, 0.0));
     const CutoffFunction g(mesh.centers, problem.radius, width, periodic(), problem.length,
                            problem.height);
-    std::vector<bool> moved(tria.n_vertices(), false);
+    move_origin = tria.get_vertices();
+    move_weights.assign(tria.n_vertices(), {});
+    move_origin_centers = mesh.centers;
+    for_each_vertex([&](const auto& cell, unsigned int v, unsigned int k) {
+      const Point<2>& x = cell->vertex(v);
+      const unsigned int m = cell->material_id();
+      for (unsigned int i = 0; i < mesh.centers.size(); ++i) {
+        Tensor<1, 2> grad;
+        const double r = g.offset(i, x).norm();
+        // interior and interface vertices of a cylinder move rigidly with it
+        const double weight =
+            (m == i + 1 || r <= problem.radius * (1 + 1e-12)) ? 1.0 : g.value(i, x, grad);
+        if (weight != 0)
+          move_weights[k].push_back({i, weight});
+      }
+    });
+  }
+
+  // f(cell, v, k) once per vertex k = cell->vertex_index(v), from the first active cell met
+  template <class VertexFunction> void for_each_vertex(VertexFunction f) {
+    std::vector<bool> done(tria.n_vertices(), false);
     for (const auto& cell : tria.active_cell_iterators())
       for (const unsigned int v : cell->vertex_indices()) {
         const unsigned int k = cell->vertex_index(v);
-        if (moved[k])
-          continue;
-        moved[k] = true;
-        Point<2>& x = cell->vertex(v);
-        Tensor<1, 2> u;
-        const unsigned int m = cell->material_id();
-        for (unsigned int i = 0; i < mesh.centers.size(); ++i) {
-          Tensor<1, 2> d;
-          d[0] = new_centers[i][0] - mesh.centers[i][0];
-          d[1] = new_centers[i][1] - mesh.centers[i][1];
-          Tensor<1, 2> grad;
-          const double r = g.offset(i, x).norm();
-          const double weight =
-              (m == i + 1 || r <= problem.radius * (1 + 1e-12)) ? 1.0 : g.value(i, x, grad);
-          u += weight * d;
+        if (!done[k]) {
+          done[k] = true;
+          f(cell, v, k);
         }
-        x += u;
       }
-    // interior vertices of a cylinder moved rigidly; interface vertices too (weight 1)
+  }
+
+  void move_mesh(const std::vector<std::array<double, 2>>& new_centers) {
+    if (move_origin.size() != tria.n_vertices())
+      compute_move_weights();
+    for_each_vertex([&](const auto& cell, unsigned int v, unsigned int k) {
+      Point<2> x = move_origin[k];
+      for (const auto& [i, weight] : move_weights[k]) {
+        x[0] += weight * (new_centers[i][0] - move_origin_centers[i][0]);
+        x[1] += weight * (new_centers[i][1] - move_origin_centers[i][1]);
+      }
+      cell->vertex(v) = x;
+    });
     mesh.centers = new_centers;
     attach_circle_manifolds(mesh, tria);
   }
@@ -523,36 +554,69 @@ struct MagnetostaticSolver::Impl {
     return out;
   }
 
-  // Largest relative change, since the mesh was generated, of any gap between two
-  // surfaces or between a surface and a wall; infinity if a cylinder approaches the cut.
-  double mesh_strain(const std::vector<std::array<double, 2>>& c) const {
+  // How much the cells of a gap (between two surfaces, or a surface and a wall or the
+  // periodic cut) have been deformed since the mesh was generated, from the relative
+  // displacement of the gap's two sides over its width g0 then: its normal part, the gap's
+  // change |g - g0| / g0, squeezes them; its tangential part (cylinders sliding past each
+  // other or along a wall) shears them, which the gap's width alone does not show. Largest
+  // of each over all gaps; normal is infinite if a cylinder comes close to the cut.
+  // verify fem-mesh-reuse (pair a/18.75 and a/51 apart): squeezing by 0.2 g0 costs up to
+  // 3.2e-6 of the force, by 0.5 g0 1.7e-5; sliding by 0.5 g0 up to 1.5e-6, by g0 8.8e-6,
+  // by 4 g0 6.4e-4.
+  struct MeshStrain {
+    double normal = 0, shear = 0;
+  };
+  MeshStrain mesh_strain(const std::vector<std::array<double, 2>>& c) const {
     const double a = problem.radius;
-    double strain = 0;
+    MeshStrain strain;
     const auto& c0 = generated_centers;
-    auto gap = [&](const std::vector<std::array<double, 2>>& x, std::size_t i, std::size_t j) {
+    auto offset = [&](const std::vector<std::array<double, 2>>& x, std::size_t i, std::size_t j) {
       double dx = x[j][0] - x[i][0];
       if (periodic())
         dx = std::remainder(dx, problem.length);
-      return std::hypot(dx, x[j][1] - x[i][1]) - 2 * a;
+      return std::array<double, 2>{{dx, x[j][1] - x[i][1]}};
+    };
+    // displacement since generation (both in the mesh frame: no periodic jump)
+    auto displacement = [&](std::size_t i) {
+      return std::array<double, 2>{{c[i][0] - c0[i][0], c[i][1] - c0[i][1]}};
+    };
+    // tangential part of a relative displacement r across a gap of unit normal n
+    auto tangential = [](const std::array<double, 2>& r, const std::array<double, 2>& n) {
+      return std::abs(r[0] * n[1] - r[1] * n[0]);
+    };
+    auto deform = [&strain](double normal, double shear) {
+      strain.normal = std::max(strain.normal, normal);
+      strain.shear = std::max(strain.shear, shear);
     };
     for (std::size_t i = 0; i < c.size(); ++i) {
-      const double di = std::hypot(c[i][0] - c0[i][0], c[i][1] - c0[i][1]);
+      const auto di = displacement(i);
       for (std::size_t j = i + 1; j < c.size(); ++j) {
-        const double g0 = gap(c0, i, j);
-        if (g0 < 4 * a)
-          strain = std::max(strain, std::abs(gap(c, i, j) - g0) / g0);
+        const auto e0 = offset(c0, i, j), e = offset(c, i, j);
+        const double distance0 = std::hypot(e0[0], e0[1]);
+        const double g0 = distance0 - 2 * a;
+        if (g0 >= 4 * a)
+          continue;
+        const auto dj = displacement(j);
+        const double g = std::hypot(e[0], e[1]) - 2 * a;
+        deform(std::abs(g - g0) / g0, tangential({{dj[0] - di[0], dj[1] - di[1]}},
+                                                 {{e0[0] / distance0, e0[1] / distance0}}) /
+                                          g0);
       }
       if (periodic()) {
         const double wall0 = std::min(c0[i][1], problem.height - c0[i][1]) - a;
         const double wall = std::min(c[i][1], problem.height - c[i][1]) - a;
-        strain = std::max(strain, std::abs(wall - wall0) / wall0);
+        deform(std::abs(wall - wall0) / wall0, std::abs(di[0]) / wall0);
+        const double cut0 = distance_to_cut(mesh, problem.length, c0[i][0], c0[i][1]) - a;
         const double cut = distance_to_cut(mesh, problem.length, c[i][0], c[i][1]) - a;
-        const double x0 = mesh.periodic_cut + mesh.periodic_cut_slope * c[i][1];
+        const double slope = mesh.periodic_cut_slope;
+        const double norm = std::sqrt(1 + slope * slope);
+        deform(std::abs(cut - cut0) / cut0, tangential(di, {{1 / norm, -slope / norm}}) / cut0);
+        const double x0 = mesh.periodic_cut + slope * c[i][1];
         if (cut < 0.05 * a || c[i][0] < x0 || c[i][0] > x0 + problem.length)
-          return 1e300;
+          strain.normal = 1e300;
       }
       // displacement large compared with the cylinder mesh size: regenerate too
-      strain = std::max(strain, di / (4 * options.cylinder_mesh_size * a));
+      deform(std::hypot(di[0], di[1]) / (4 * options.cylinder_mesh_size * a), 0);
     }
     return strain;
   }
@@ -587,16 +651,21 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
   bool reuse = false;
   if (s.has_mesh && s.options.reuse_mesh) {
     const auto frame = s.to_mesh_frame(centers);
-    const double strain = s.mesh_strain(frame);
+    const Impl::MeshStrain strain = s.mesh_strain(frame);
     std::ostringstream why;
     why.precision(3);
-    if (strain <= s.options.reuse_strain) {
+    const bool squeezed = strain.normal > s.options.reuse_strain;
+    const bool sheared = strain.shear > s.options.reuse_shear;
+    if (!squeezed && !sheared) {
       s.move_mesh(frame);
       reuse = true;
-      why << "reused (mesh strain " << strain << " <= " << s.options.reuse_strain << ")";
+      why << "reused (mesh strain " << strain.normal << " <= " << s.options.reuse_strain
+          << "; shear " << strain.shear << " <= " << s.options.reuse_shear << ")";
+    } else if (squeezed) {
+      why << "regenerated (mesh strain " << (strain.normal > 1e299 ? INFINITY : strain.normal)
+          << " > " << s.options.reuse_strain << ")";
     } else {
-      why << "regenerated (mesh strain " << (strain > 1e299 ? INFINITY : strain) << " > "
-          << s.options.reuse_strain << ")";
+      why << "regenerated (mesh shear " << strain.shear << " > " << s.options.reuse_shear << ")";
     }
     result.mesh_decision = why.str();
   } else {
@@ -604,6 +673,7 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
   }
   auto generate_mesh = [&]() {
     s.dof_handler.clear();
+    s.move_origin.clear(); // the motion's weights belong to the mesh
     s.mesh = generate_fitted_mesh(moved, s.options, s.tria);
     for (const auto& [stage, seconds] : s.mesh.stage_times)
       result.wall_times["mesh: " + stage] += seconds;
@@ -685,18 +755,10 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
   if (!reuse)
     generate_mesh();
   result.wall_times[reuse ? "mesh move" : "mesh generation"] = timer.wall_time();
-  try {
-    solve_on_mesh(reuse);
-  } catch (const SolverControl::NoConvergence& failure) {
-    // CG failed on the moved mesh even with a rebuilt AMG hierarchy (cells squeezed by
-    // closing gaps): make a new mesh and solve again, once.
-    if (!reuse)
-      throw;
-    std::ostringstream why;
-    why.precision(3);
-    why << "; CG failed on it (residual " << failure.last_residual << " after " << failure.last_step
-        << " iterations): regenerated";
-    result.mesh_decision += why.str();
+  // A moved mesh that fails (CG does not converge, or the forces' two formulas disagree far
+  // more than on the generated mesh) is replaced by a new one, once.
+  auto regenerate_and_solve = [&](const std::string& why) {
+    result.mesh_decision += why;
     result.cycles.clear();
     result.cg_iterations = 0;
     reuse = false;
@@ -704,7 +766,36 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
     generate_mesh();
     result.wall_times["mesh generation"] += timer.wall_time();
     solve_on_mesh(false);
+  };
+  try {
+    solve_on_mesh(reuse);
+  } catch (const SolverControl::NoConvergence& failure) {
+    // CG failed on the moved mesh even with a rebuilt AMG hierarchy (cells squeezed by
+    // closing gaps)
+    if (!reuse)
+      throw;
+    std::ostringstream why;
+    why.precision(3);
+    why << "; CG failed on it (residual " << failure.last_residual << " after " << failure.last_step
+        << " iterations): regenerated";
+    regenerate_and_solve(why.str());
   }
+  // |F_vol - F_surf| / |F| is 1e-3..1e-2 on the meshes here and changes little as a mesh
+  // moves: at most 4.3 times the generated mesh's on meshes sheared far past the reuse limit
+  // (verify fem-mesh-reuse; test FEMeshReuse.DoubtfulForcesOnAMovedMeshRegenerateIt). The
+  // one failed moved mesh seen (folded by the former path-dependent motion) gave 1.5.
+  if (reuse && result.cycles.back().force_difference >
+                   std::max(s.options.reuse_indicator_growth * s.generated_force_difference,
+                            s.options.reuse_indicator_floor)) {
+    std::ostringstream why;
+    why.precision(3);
+    why << "; its forces were doubtful (volume-surface difference "
+        << result.cycles.back().force_difference << " against " << s.generated_force_difference
+        << " on the generated mesh): regenerated";
+    regenerate_and_solve(why.str());
+  }
+  if (!reuse)
+    s.generated_force_difference = result.cycles.back().force_difference;
   result.remeshed = !reuse;
   result.periodic_cut = s.mesh.periodic_cut;
   result.periodic_cut_slope = s.mesh.periodic_cut_slope;

@@ -67,13 +67,21 @@ struct FEOptions {
   std::string vtu_file;                              // empty: no VTU output
   bool verbose = false;                              // per-cycle lines on stderr
   std::vector<std::array<double, 2>> field_points;   // H is sampled there (results)
-  double reuse_strain = 0.2; // mesh reuse: max relative change of a gap since generation
+  // mesh reuse while, since generation, no gap between two surfaces (or a surface and a
+  // wall or the periodic cut) changed by more than reuse_strain of its width, and their
+  // relative displacement along the gap is at most reuse_shear of its width
+  double reuse_strain = 0.2;
+  double reuse_shear = 0.5;
   bool reuse_mesh = true;
   // CG on a moved mesh starts with the AMG hierarchy of the earlier matrix, which may no
   // longer precondition well once gaps have narrowed: after this many iterations (a fresh
   // hierarchy needs 15-25 for the chains here) it is rebuilt and CG restarted; if that fails
   // too (max(1000, 2x this) iterations), the mesh is regenerated
   unsigned int stale_amg_iterations = 500;
+  // A solve on a moved mesh whose volume-surface force difference exceeds both this many
+  // times that of the mesh's first solve and the floor is repeated on a new mesh
+  double reuse_indicator_growth = 10;
+  double reuse_indicator_floor = 0.01;
   bool force_slanted_cut = false; // channel: slanted periodic cut even if a vertical one fits
 };
 
@@ -118,10 +126,11 @@ void validate(const ProblemDescription& problem, const FEOptions& options);
 
 /// A solver kept across calls: the first solve() generates (and adaptively refines) the
 /// mesh; later calls with moved cylinders reuse it, moving the vertices with the
-/// cylinders (smooth blended displacement, interface vertices rigidly), while
-/// every gap and wall distance changed by less than options.reuse_strain of itself since
-/// the mesh was generated; otherwise the mesh is regenerated. The decision and its cost
-/// are in the result (remeshed, wall_times).
+/// cylinders (a smooth blend of their displacements since generation, interface vertices
+/// rigidly: the moved mesh depends on the current centres only), while every gap (between
+/// cylinders, to a wall, to the periodic cut) changed by at most options.reuse_strain of its
+/// width and its sides slid along it by at most options.reuse_shear of it; otherwise the
+/// mesh is regenerated. The decision and its cost are in the result (remeshed, wall_times).
 class MagnetostaticSolver {
 public:
   MagnetostaticSolver(const ProblemDescription& problem, const FEOptions& options);

@@ -12,7 +12,7 @@ namespace magchain {
 
 namespace {
 
-constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '4'};
+constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '5'};
 
 class Writer {
 public:
@@ -139,6 +139,7 @@ template <typename Archive, typename C> void contents(Archive& a, C& c) {
   a.value(c.stress_csv_bytes);
   a.value(c.cylinders_csv_bytes);
   a.value(c.chain_csv_bytes);
+  a.value(c.magnetic_solves_csv_bytes);
 }
 
 } // namespace
@@ -167,7 +168,7 @@ Checkpoint read_checkpoint(const std::string& directory) {
   char head[sizeof(magic)];
   in.read(head, sizeof(head));
   if (!in || !std::equal(head, head + sizeof(magic), magic))
-    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 04)");
+    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 05)");
   Checkpoint checkpoint;
   Reader reader(in);
   contents(reader, checkpoint);

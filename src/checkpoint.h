@@ -46,6 +46,7 @@ struct Checkpoint {
   std::vector<double> snapshot_times;
   std::vector<std::uint64_t> snapshot_sizes;
   std::uint64_t stress_csv_bytes = 0, cylinders_csv_bytes = 0, chain_csv_bytes = 0;
+  std::uint64_t magnetic_solves_csv_bytes = 0;
 };
 
 void write_checkpoint(const std::string& directory, const Checkpoint& checkpoint);

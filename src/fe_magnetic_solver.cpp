@@ -47,6 +47,7 @@ fem::FEOptions options_of(const Scene& scene) {
       s.force_formula == "surface" ? fem::ForceFormula::surface : fem::ForceFormula::volume;
   o.reuse_mesh = s.reuse_mesh;
   o.reuse_strain = s.reuse_strain;
+  o.reuse_shear = s.reuse_shear;
   return o;
 }
 

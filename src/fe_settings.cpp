@@ -49,8 +49,13 @@ void declare_fe_parameters(dealii::ParameterHandler& prm) {
                     "Move the mesh with the cylinders instead of regenerating it while the "
                     "gaps changed little");
   prm.declare_entry("reuse strain", "0.2", Anything(),
-                    "Regenerate the mesh once a gap or wall distance changed by more than this "
-                    "fraction since the mesh was generated");
+                    "Regenerate the mesh once a gap (between cylinders, or a cylinder and a "
+                    "wall) changed by more than this fraction of its width since the mesh was "
+                    "generated");
+  prm.declare_entry("reuse shear", "0.5", Anything(),
+                    "Regenerate the mesh once the two sides of a gap have slid along it, "
+                    "relative to each other, by more than this fraction of its width since "
+                    "the mesh was generated (its cells shear)");
   prm.declare_entry("vtu directory", "", Anything(),
                     "If not empty: write phi, H, |H|, mu and the mesh as VTU files there");
 }
@@ -98,6 +103,7 @@ FESettings parse_fe_parameters(dealii::ParameterHandler& prm) {
   fe.force_formula = prm.get("force formula");
   fe.reuse_mesh = prm.get_bool("reuse mesh");
   fe.reuse_strain = in_range(prm, "reuse strain", 0, 1, "(0, 1]");
+  fe.reuse_shear = in_range(prm, "reuse shear", 0, 100, "(0, 100]");
   fe.vtu_directory = prm.get("vtu directory");
   return fe;
 }

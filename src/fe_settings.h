@@ -27,6 +27,7 @@ struct FESettings {
   std::string force_formula = "volume"; // volume | surface
   bool reuse_mesh = true;               // move the mesh with the cylinders when possible
   double reuse_strain = 0.2;            // ... while gaps changed by less than this
+  double reuse_shear = 0.5;             // ... and slid along by less than this (of a gap)
   std::string vtu_directory;            // empty: no VTU output
 };
 

@@ -2,8 +2,12 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <stdexcept>
 
 namespace magchain {
 
@@ -19,7 +23,7 @@ MagneticCoupling::MagneticCoupling(const Scene& scene)
 }
 
 const std::vector<CylinderLoad>&
-MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres) {
+MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres, const double time) {
   ++requests_;
   if (!solver_)
     return loads_;
@@ -41,11 +45,49 @@ MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres) {
   ++solves_;
   mesh_regenerations_ += report.remeshed;
   amg_rebuilds_ += report.amg_rebuilt;
+  if (solve_log_.is_open()) {
+    // max_k |F_k - F_k,previous| / max_k |F_k,previous|: a wrong solve shows as a jump
+    double change = 0, scale = 0;
+    for (std::size_t k = 0; k < loads_.size() && k < report.loads.size(); ++k) {
+      change = std::max(change, std::hypot(report.loads[k].force_x - loads_[k].force_x,
+                                           report.loads[k].force_y - loads_[k].force_y));
+      scale = std::max(scale, std::hypot(loads_[k].force_x, loads_[k].force_y));
+    }
+    std::string decision = report.mesh_decision;
+    std::replace(decision.begin(), decision.end(), ',', ';');
+    solve_log_ << time << ',' << solves_ << ',' << report.remeshed << ',' << report.amg_rebuilt
+               << ',' << report.wall_time_s << ',' << report.error_indicator << ','
+               << (solves_ > 1 && scale > 0 ? change / scale : 0.0) << ',' << decision
+               << std::endl; // flushed: solves are rare, and a crashed run keeps its log
+  }
   loads_ = std::move(report.loads);
   method_ = report.method;
   error_indicator_ = report.error_indicator;
   solved_at_ = centres;
   return loads_;
+}
+
+void MagneticCoupling::open_solve_log(const std::string& directory,
+                                      const std::uint64_t resume_bytes) {
+  const std::string path = directory + "/magnetic_solves.csv";
+  if (resume_bytes > 0 && std::filesystem::exists(path)) {
+    std::filesystem::resize_file(path, resume_bytes);
+    solve_log_.open(path, std::ios::out | std::ios::app);
+  } else {
+    solve_log_.open(path);
+    solve_log_ << "t,solve,remeshed,amg_rebuilt,wall_time_s,error_indicator,"
+                  "largest_force_change,mesh_decision\n";
+  }
+  if (!solve_log_)
+    throw std::runtime_error("cannot write " + path);
+  solve_log_ << std::setprecision(10);
+}
+
+std::uint64_t MagneticCoupling::solve_log_bytes() {
+  if (!solve_log_.is_open())
+    return 0;
+  solve_log_.flush();
+  return static_cast<std::uint64_t>(solve_log_.tellp());
 }
 
 MagneticCouplingState MagneticCoupling::state() const {

@@ -11,7 +11,10 @@
 #include "scene.h"
 
 #include <array>
+#include <cstdint>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace magchain {
@@ -22,8 +25,15 @@ public:
 
   /// True when the scene has cylinders, a field H0 > 0 and a solver.
   bool active() const { return solver_ != nullptr; }
-  /// Forces per cylinder at `centres` (x unwrapped; wrapped into [0, L) for the solver).
-  const std::vector<CylinderLoad>& loads(const std::vector<std::array<double, 2>>& centres);
+  /// Forces per cylinder at `centres` (x unwrapped; wrapped into [0, L) for the solver) at
+  /// time `time` (for the solve log).
+  const std::vector<CylinderLoad>& loads(const std::vector<std::array<double, 2>>& centres,
+                                         double time = 0);
+  /// One CSV row per solve in DIR/magnetic_solves.csv: when, the mesh decision and its cost,
+  /// the error indicator and the largest change of a force since the previous solve.
+  /// resume_bytes > 0: an existing log is cut back to that size and appended to.
+  void open_solve_log(const std::string& directory, std::uint64_t resume_bytes = 0);
+  std::uint64_t solve_log_bytes();
 
   long solves() const { return solves_; }
   long requests() const { return requests_; }
@@ -47,6 +57,7 @@ private:
   long solves_ = 0, requests_ = 0, mesh_regenerations_ = 0, amg_rebuilds_ = 0;
   double solve_time_ = 0, error_indicator_ = 0;
   std::string method_;
+  std::ofstream solve_log_;
 };
 
 } // namespace magchain

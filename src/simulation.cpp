@@ -113,6 +113,10 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
   // (Morris et al. 1997: c^2 >= |F| a / delta for a body force F per unit mass; off by
   // default, SPH/magnetic loads in speed of sound).
   MagneticCoupling magnetic(scene);
+  if (options.write_files && !options.resume && magnetic.active()) {
+    std::filesystem::create_directories(output_directory(scene));
+    magnetic.open_solve_log(output_directory(scene)); // from the first solve (resume appends)
+  }
   double magnetic_acceleration = 0;
   if (magnetic.active()) {
     dealii::TimerOutput::Scope scope(timer, "magnetic field (" + magnetic.solver_name() + ")");
@@ -204,6 +208,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     stress_csv << std::setprecision(10);
     if (cylinder_count > 0)
       chain_observer.resume(directory, resume->cylinders_csv_bytes, resume->chain_csv_bytes);
+    if (magnetic.active())
+      magnetic.open_solve_log(directory, resume->magnetic_solves_csv_bytes);
   }
 
   // Stress rows are averages over bins of fixed duration (boxcar: attenuates the
@@ -335,6 +341,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     c.stress_csv_bytes = static_cast<std::uint64_t>(stress_csv.tellp());
     c.cylinders_csv_bytes = chain_observer.cylinders_bytes();
     c.chain_csv_bytes = chain_observer.chain_bytes();
+    c.magnetic_solves_csv_bytes = magnetic.solve_log_bytes();
     write_checkpoint(directory, c);
   };
   auto last_checkpoint = std::chrono::steady_clock::now();
@@ -356,7 +363,7 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
       if (magnetic.active()) {
         dealii::TimerOutput::Scope scope(timer, magnetic_stage);
         try {
-          magnetic_loads = &magnetic.loads(centres);
+          magnetic_loads = &magnetic.loads(centres, t);
         } catch (const std::exception& error) {
           // e.g. no valid mesh for this configuration: stop like an unstable run (the
           // summary and everything written so far are kept)
@@ -865,7 +872,8 @@ RunResult simulate(const Scene& scene, const RunOptions& options) {
     summary.write(directory + "/summary.json");
     if (options.print)
       log << "wrote " << directory << "/{summary.json, stress.csv, particles.h5, particles.xmf"
-          << (cylinder_count > 0 ? ", cylinders.csv, chain.csv" : "") << "}\n";
+          << (cylinder_count > 0 ? ", cylinders.csv, chain.csv" : "")
+          << (magnetic.active() ? ", magnetic_solves.csv" : "") << "}\n";
   }
   return result;
 }

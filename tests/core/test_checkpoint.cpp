@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 using namespace magchain;
 
@@ -104,6 +106,28 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOne) {
   // The output files too (rows written between checkpoint and kill are not duplicated).
   for (const char* file : {"stress.csv", "cylinders.csv", "chain.csv", "particles.xmf"})
     EXPECT_EQ(file_text(parts + "/" + file), file_text(whole + "/" + file)) << file;
+  // the log of magnetic solves: one row per solve, the same but for the wall times
+  const auto solve_log = [](const std::string& directory) {
+    std::ifstream in(directory + "/magnetic_solves.csv");
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(in, line);) {
+      std::vector<std::string> fields;
+      std::stringstream columns(line);
+      for (std::string field; std::getline(columns, field, ',');)
+        fields.push_back(field);
+      if (fields.size() > 4)
+        fields.erase(fields.begin() + 4); // wall_time_s
+      std::string row;
+      for (const auto& field : fields)
+        row += field + ",";
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  const auto whole_log = solve_log(whole);
+  ASSERT_EQ(whole_log.size(), static_cast<std::size_t>(reference.magnetic_solves + 1));
+  EXPECT_EQ(whole_log[0].rfind("t,solve,remeshed,amg_rebuilt,error_indicator,", 0), 0u);
+  EXPECT_EQ(solve_log(parts), whole_log);
   std::filesystem::remove_all(root);
 }
 

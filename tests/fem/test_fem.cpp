@@ -208,6 +208,101 @@ TEST(FEMeshReuse, MovedMeshAgreesWithFreshMesh) {
   EXPECT_TRUE(regenerated.remeshed) << regenerated.mesh_decision;
 }
 
+// The moved mesh depends on the current centres only, not on the path that led there. A
+// pair a/18.75 apart (chi = 10) whose upper cylinder slides back and forth along the gap
+// by half its width, 30 times, with reuse forced: back at the start, the mesh is the
+// generated one again, so the forces are those of the first solve to round-off. Moving the
+// vertices step by step from their current positions instead drifted them (the weights
+// change by O(1) across the gap): 8.2e-4 of the force here, and in a Table 1 run at gaps
+// of a/51 forces 20 times too large after 153 moves.
+TEST(FEMeshReuse, MovedMeshDependsOnTheCentresNotOnThePath) {
+  ProblemDescription p = two_cylinder_channel();
+  const double gap = a / 18.75;
+  p.centers = {{{4.0, 8.0 - a - 0.5 * gap}}, {{4.0, 8.0 + a + 0.5 * gap}}};
+  p.susceptibility = {10.0};
+  FEOptions forced = coarse();
+  forced.reuse_strain = 1e9; // reuse whatever the motion
+  forced.reuse_shear = 1e9;
+  MagnetostaticSolver solver(p, forced);
+  const auto first = solver.solve(p.centers);
+  ASSERT_TRUE(first.remeshed);
+  auto moved = p.centers;
+  for (int k = 0; k < 30; ++k)
+    for (const double slide : {0.5, -0.5}) {
+      moved[1][0] = p.centers[1][0] + slide * gap;
+      moved[0][1] = p.centers[0][1] - 0.05 * gap * (k % 3); // a little squeeze too
+      ASSERT_FALSE(solver.solve(moved).remeshed);
+    }
+  const auto back = solver.solve(p.centers);
+  ASSERT_FALSE(back.remeshed) << back.mesh_decision;
+  const double scale = std::hypot(first.loads[0].force_x, first.loads[0].force_y);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(back.loads[i].force_x, first.loads[i].force_x, 1e-9 * scale);
+    EXPECT_NEAR(back.loads[i].force_y, first.loads[i].force_y, 1e-9 * scale);
+  }
+}
+
+// Cylinders sliding past each other shear the cells of their gap without changing its width:
+// the reuse rule bounds the slide too, to 0.5 of the gap (verify fem-mesh-reuse).
+TEST(FEMeshReuse, SlidingPastANeighbourRegeneratesTheMesh) {
+  ProblemDescription p = two_cylinder_channel();
+  const double gap = a / 18.75;
+  p.centers = {{{4.0, 8.0 - a - 0.5 * gap}}, {{4.0, 8.0 + a + 0.5 * gap}}};
+  MagnetostaticSolver solver(p, coarse());
+  solver.solve(p.centers);
+  // 0.1 of the gap: reused
+  EXPECT_FALSE(solver.solve({p.centers[0], {{4.0 + 0.1 * gap, p.centers[1][1]}}}).remeshed);
+  // a whole gap along the surfaces: the gap's width hardly changes (by 0.03 %), the cells shear
+  const auto slid = solver.solve({p.centers[0], {{4.0 + gap, p.centers[1][1]}}});
+  EXPECT_TRUE(slid.remeshed) << slid.mesh_decision;
+  // the pair translating together by the same amount: nothing shears
+  MagnetostaticSolver together(p, coarse());
+  together.solve(p.centers);
+  EXPECT_FALSE(together
+                   .solve({{{p.centers[0][0] + gap, p.centers[0][1]}},
+                           {{p.centers[1][0] + gap, p.centers[1][1]}}})
+                   .remeshed);
+}
+
+// A moved mesh whose forces' two formulas disagree far more than on the generated mesh is
+// replaced by a new one. Reuse is forced past its limit: the upper cylinder of a pair a/18.75
+// apart slides along the gap by 0.5 a (9 gaps), which costs 0.9 % of the force and raises
+// the volume-surface difference from 0.0034 to 0.0147. The default guard (10 times, floor
+// 0.01) lets that pass; at 2 times it regenerates, and the forces are the fresh mesh's.
+TEST(FEMeshReuse, DoubtfulForcesOnAMovedMeshRegenerateIt) {
+  ProblemDescription p = two_cylinder_channel();
+  const double gap = a / 18.75;
+  p.centers = {{{4.0, 8.0 - a - 0.5 * gap}}, {{4.0, 8.0 + a + 0.5 * gap}}};
+  p.susceptibility = {10.0};
+  const std::vector<std::array<double, 2>> slid = {p.centers[0],
+                                                   {{4.0 + 0.5 * a, p.centers[1][1]}}};
+  ProblemDescription q = p;
+  q.centers = slid;
+  const auto fresh = solve_magnetostatics(q, coarse());
+  const auto error = [&](const MagnetostaticResult& r) {
+    return std::hypot(r.loads[0].force_x - fresh.loads[0].force_x,
+                      r.loads[0].force_y - fresh.loads[0].force_y) /
+           std::hypot(fresh.loads[0].force_x, fresh.loads[0].force_y);
+  };
+  FEOptions forced = coarse();
+  forced.reuse_strain = 1e9;
+  forced.reuse_shear = 1e9;
+  FEOptions strict = forced;
+  strict.reuse_indicator_growth = 2;
+  strict.reuse_indicator_floor = 0.005;
+  MagnetostaticSolver default_solver(p, forced), strict_solver(p, strict);
+  default_solver.solve(p.centers);
+  strict_solver.solve(p.centers);
+  const auto passed = default_solver.solve(slid);
+  const auto replaced = strict_solver.solve(slid);
+  EXPECT_FALSE(passed.remeshed) << passed.mesh_decision;
+  EXPECT_GT(passed.force_difference, 2.5 * fresh.force_difference);
+  EXPECT_GT(error(passed), 1e-3);
+  EXPECT_TRUE(replaced.remeshed) << replaced.mesh_decision;
+  EXPECT_NE(replaced.mesh_decision.find("doubtful"), std::string::npos) << replaced.mesh_decision;
+  EXPECT_LT(error(replaced), 1e-12); // the same mesh as the fresh solve's
+}
+
 // CG on a moved mesh with the old AMG hierarchy: when it stalls (forced here after one
 // iteration) the hierarchy is rebuilt and CG restarted, with the same solution.
 TEST(FEMeshReuse, StalledSolveOnMovedMeshRebuildsTheAMGHierarchy) {

@@ -129,11 +129,13 @@ TEST(FESlantedCut, VerticalAndSlantedCutsAgree) {
   EXPECT_LT(d, 2e-3); // measured 4.6e-4
 }
 
-// Mesh reuse across a slanted cut: a small rotation of the chain moves the mesh (the cut
-// stays matched to its image) and agrees with a fresh mesh.
+// Mesh reuse across a slanted cut: a small rotation of the chain (0.2 deg: neighbours slide
+// past each other by 0.14 of their gap) moves the mesh (the cut stays matched to its image)
+// and agrees with a fresh mesh. (0.5 deg, a slide of 0.36 gaps, is regenerated; on the
+// moved mesh it was 1.3e-4 off.)
 TEST(FESlantedCut, MovedMeshAgreesWithFreshMesh) {
   const ProblemDescription p = tilted_chain(40 * M_PI / 180, 0.05 * a, 0.5 * L);
-  const ProblemDescription q = tilted_chain(40.5 * M_PI / 180, 0.05 * a, 0.5 * L);
+  const ProblemDescription q = tilted_chain(40.2 * M_PI / 180, 0.05 * a, 0.5 * L);
   MagnetostaticSolver solver(p, FEOptions());
   const auto first = solver.solve(p.centers);
   const auto moved = solver.solve(q.centers);
@@ -141,7 +143,7 @@ TEST(FESlantedCut, MovedMeshAgreesWithFreshMesh) {
   const auto fresh = solve_magnetostatics(q, FEOptions());
   const double d = relative_difference(fresh.loads, moved.loads);
   std::printf("moved vs fresh mesh: max |dF| / max |F| = %.3g\n", d);
-  EXPECT_LT(d, 5e-4); // measured 1.3e-4
+  EXPECT_LT(d, 2e-5); // measured 2.5e-6
   EXPECT_NE(first.periodic_cut_slope, 0.0);
 }
 
