@@ -636,6 +636,18 @@ void MagnetostaticSolver::set_field_points(const std::vector<std::array<double, 
   impl->options.field_points = points;
 }
 
+std::vector<std::array<double, 2>> MagnetostaticSolver::mesh_origin() const {
+  return impl->has_mesh ? impl->generated_centers : std::vector<std::array<double, 2>>{};
+}
+
+void MagnetostaticSolver::regenerate_at(const std::vector<std::array<double, 2>>& centers) {
+  impl->has_mesh = false;
+  const std::string vtu_file = impl->options.vtu_file;
+  impl->options.vtu_file.clear();
+  solve(centers);
+  impl->options.vtu_file = vtu_file;
+}
+
 MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<double, 2>>& centers) {
   Impl& s = *impl;
   if (centers.size() != s.problem.centers.size())

@@ -143,6 +143,12 @@ public:
   void set_vtu_file(const std::string& file);
   /// Points where the next solve() samples H = grad phi (result.field_samples).
   void set_field_points(const std::vector<std::array<double, 2>>& points);
+  /// The centres the current mesh was generated for (empty before the first solve). A
+  /// moved mesh depends on them and the current centres only, so a solver given them by
+  /// regenerate_at() (for a restarted run) continues as this one would.
+  std::vector<std::array<double, 2>> mesh_origin() const;
+  /// Drops the mesh and solves on a new one generated for `centers` (result discarded).
+  void regenerate_at(const std::vector<std::array<double, 2>>& centers);
 
 private:
   struct Impl;

@@ -12,7 +12,7 @@ namespace magchain {
 
 namespace {
 
-constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '5'};
+constexpr char magic[8] = {'M', 'A', 'G', 'C', 'H', 'K', '0', '6'};
 
 class Writer {
 public:
@@ -134,6 +134,7 @@ template <typename Archive, typename C> void contents(Archive& a, C& c) {
   a.value(c.magnetic.solve_time);
   a.value(c.magnetic.error_indicator);
   a.string(c.magnetic.method);
+  a.vector(c.magnetic.mesh_origin);
   a.vector(c.snapshot_times);
   a.vector(c.snapshot_sizes);
   a.value(c.stress_csv_bytes);
@@ -168,7 +169,7 @@ Checkpoint read_checkpoint(const std::string& directory) {
   char head[sizeof(magic)];
   in.read(head, sizeof(head));
   if (!in || !std::equal(head, head + sizeof(magic), magic))
-    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 05)");
+    throw InputError("--resume: " + path + " is not a magchain checkpoint (version 06)");
   Checkpoint checkpoint;
   Reader reader(in);
   contents(reader, checkpoint);

@@ -24,6 +24,7 @@ struct MagneticCouplingState {
   long amg_rebuilds = 0; // fe: CG stalled on a moved mesh with the old AMG hierarchy
   double solve_time = 0, error_indicator = 0;
   std::string method;
+  std::vector<std::array<double, 2>> mesh_origin; // fe: centres the mesh was generated for
 };
 
 struct Checkpoint {

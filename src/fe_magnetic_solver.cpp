@@ -65,6 +65,15 @@ FEMagneticSolver::FEMagneticSolver(const Scene& scene_) : scene(scene_) {
 
 FEMagneticSolver::~FEMagneticSolver() = default;
 
+std::vector<std::array<double, 2>> FEMagneticSolver::mesh_origin() const {
+  return solver->mesh_origin();
+}
+
+void FEMagneticSolver::restore_mesh_origin(const std::vector<std::array<double, 2>>& centers) {
+  if (!centers.empty())
+    solver->regenerate_at(centers);
+}
+
 MagneticForceReport FEMagneticSolver::compute(const std::vector<std::array<double, 2>>& centers) {
   fem::MagnetostaticResult result;
   ++calls;

@@ -23,6 +23,8 @@ public:
   /// Solves and prints a short report on stderr (DoFs, cycles, CG iterations, times,
   /// both force estimates); writes a VTU file if Magnetics/FE/vtu directory is set.
   MagneticForceReport compute(const std::vector<std::array<double, 2>>& centers) override;
+  std::vector<std::array<double, 2>> mesh_origin() const override;
+  void restore_mesh_origin(const std::vector<std::array<double, 2>>& centers) override;
 
 private:
   Scene scene;

@@ -102,6 +102,8 @@ MagneticCouplingState MagneticCoupling::state() const {
   s.solve_time = solve_time_;
   s.error_indicator = error_indicator_;
   s.method = method_;
+  if (solver_)
+    s.mesh_origin = solver_->mesh_origin();
   return s;
 }
 
@@ -117,6 +119,8 @@ void MagneticCoupling::restore(const MagneticCouplingState& s) {
   solve_time_ = s.solve_time;
   error_indicator_ = s.error_indicator;
   method_ = s.method;
+  if (solver_)
+    solver_->restore_mesh_origin(s.mesh_origin); // the FE mesh of the interrupted run
 }
 
 } // namespace magchain

@@ -57,6 +57,11 @@ public:
   }
   /// H at the field points of the last compute(), in their order.
   const FieldSamples& field_samples() const { return field_samples_; }
+  /// State beyond the loads that the next compute() depends on, for checkpoints: the FE
+  /// mesh's origin (the centres it was generated for); empty for a solver without any.
+  virtual std::vector<std::array<double, 2>> mesh_origin() const { return {}; }
+  /// Restores it (a restarted run then solves as the uninterrupted one would).
+  virtual void restore_mesh_origin(const std::vector<std::array<double, 2>>&) {}
 
 protected:
   bool report_ = true;

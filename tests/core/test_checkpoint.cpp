@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -128,6 +130,83 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOne) {
   ASSERT_EQ(whole_log.size(), static_cast<std::size_t>(reference.magnetic_solves + 1));
   EXPECT_EQ(whole_log[0].rfind("t,solve,remeshed,amg_rebuilt,error_indicator,", 0), 0u);
   EXPECT_EQ(solve_log(parts), whole_log);
+  std::filesystem::remove_all(root);
+}
+
+// With FE magnetics the mesh a resumed run moves is regenerated where the interrupted run's
+// was made (a moved mesh depends on that and the current centres only), so the resumed run
+// takes the same mesh decisions and ends with the same result to the CG tolerance (1e-10
+// of the right-hand side; before, it started from a fresh mesh at its first solve).
+TEST(Checkpoint, ResumedFERunEqualsTheUninterruptedOne) {
+  const auto root = std::filesystem::temp_directory_path() / "magchain_checkpoint_fe_test";
+  std::filesystem::remove_all(root);
+  const std::string whole = (root / "whole").string(), parts = (root / "parts").string();
+  // reuse limits low enough that the mesh is regenerated several times, so that the mesh of
+  // the checkpoint was not made at the initial centres
+  const std::vector<std::string> fe = {"Magnetics/solver=fe", "Magnetics/re-solve distance=1e-3",
+                                       "Magnetics/FE/reuse strain=0.02",
+                                       "Magnetics/FE/reuse shear=0.02"};
+  auto with = [&](std::vector<std::string> settings, const std::string& directory) {
+    settings.push_back("Output/directory=" + directory);
+    return settings;
+  };
+  RunOptions options;
+  options.print = false;
+  const RunResult reference =
+      simulate(read_scene_from_string(pair_scene, with(fe, whole)), options);
+  ASSERT_TRUE(reference.completed) << reference.failure;
+
+  RunOptions killed = options;
+  killed.checkpoint_every_steps = 40;
+  killed.kill_after_steps = 50;
+  simulate(read_scene_from_string(pair_scene, with(fe, parts)), killed);
+  const Checkpoint checkpoint = read_checkpoint(parts);
+  ASSERT_EQ(checkpoint.step, 40);
+  ASSERT_FALSE(checkpoint.magnetic.mesh_origin.empty());
+  Scene again =
+      read_scene_from_string(checkpoint.scene_text, checkpoint.overrides, checkpoint.scene_name);
+  RunOptions resumed_options = options;
+  resumed_options.resume = &checkpoint;
+  const RunResult resumed = simulate(again, resumed_options);
+  ASSERT_TRUE(resumed.completed) << resumed.failure;
+
+  EXPECT_EQ(resumed.magnetic_solves, reference.magnetic_solves);
+  ASSERT_EQ(resumed.sigma_bottom.size(), reference.sigma_bottom.size());
+  double scale = 0, difference = 0;
+  for (std::size_t k = 0; k < reference.sigma_bottom.size(); ++k) {
+    scale = std::max(scale, std::abs(reference.sigma_bottom[k]));
+    difference =
+        std::max(difference, std::abs(resumed.sigma_bottom[k] - reference.sigma_bottom[k]));
+  }
+  EXPECT_LT(difference, 1e-8 * scale);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(resumed.cylinders[k].x, reference.cylinders[k].x, 1e-12);
+    EXPECT_NEAR(resumed.cylinders[k].y, reference.cylinders[k].y, 1e-12);
+  }
+  // the same mesh decisions, solve by solve (column 3: remeshed; 8: the decision)
+  const auto decisions = [](const std::string& directory) {
+    std::ifstream in(directory + "/magnetic_solves.csv");
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(in, line);) {
+      std::vector<std::string> fields;
+      std::stringstream columns(line);
+      for (std::string field; std::getline(columns, field, ',');)
+        fields.push_back(field);
+      rows.push_back(fields.size() > 7 ? fields[2] + " " + fields[7] : line);
+    }
+    return rows;
+  };
+  const auto whole_decisions = decisions(whole);
+  EXPECT_EQ(decisions(parts), whole_decisions);
+  const long reused =
+      std::count_if(whole_decisions.begin(), whole_decisions.end(),
+                    [](const std::string& d) { return d.rfind("0 reused", 0) == 0; });
+  std::printf("FE resume: %ld solves, %ld on moved meshes, max |d sigma| / max |sigma| = %.3g\n",
+              reference.magnetic_solves, reused, difference / scale);
+  EXPECT_GT(reused, 2);
+  // the mesh of the checkpoint was not made at the initial centres (else this test could not
+  // tell a restored mesh from one made anew at the resumed run's first solve)
+  EXPECT_NE(checkpoint.magnetic.mesh_origin, again.particles.centers);
   std::filesystem::remove_all(root);
 }
 
