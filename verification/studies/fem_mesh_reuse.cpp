@@ -2,7 +2,8 @@
 // cylinders (fem::MagnetostaticSolver's reuse) before its forces go wrong.
 //
 // Two chi = 10 cylinders one above the other (line of centres along H0) in a channel
-// cell, surfaces a gap g apart. From the mesh generated there, the upper cylinder is
+// cell, surfaces a gap g apart (a/18.75, a/51, a/100; --quick: a/18.75 and three
+// motions). From the mesh generated there, the upper cylinder is
 //   slide     : moved along x (tangential to the gap) by s g,
 //   squeeze   : moved down (normal to the gap) by s g (s < 1),
 //   translate : both moved along x by s g (no relative motion),
@@ -43,8 +44,8 @@ fem::ProblemDescription pair_cell(double gap) {
 }
 
 int run_fem_mesh_reuse(const verification::StudyOptions& study) {
-  const std::vector<double> gaps =
-      study.quick ? std::vector<double>{a / 18.75} : std::vector<double>{a / 18.75, a / 51};
+  const std::vector<double> gaps = study.quick ? std::vector<double>{a / 18.75}
+                                               : std::vector<double>{a / 18.75, a / 51, a / 100};
   const std::vector<double> slides = study.quick
                                          ? std::vector<double>{0.2, 1, 4}
                                          : std::vector<double>{0.05, 0.1, 0.2, 0.5, 1, 2, 4, 8};
