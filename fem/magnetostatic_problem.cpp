@@ -793,9 +793,10 @@ MagnetostaticResult MagnetostaticSolver::solve(const std::vector<std::array<doub
     regenerate_and_solve(why.str());
   }
   // |F_vol - F_surf| / |F| is 1e-3..1e-2 on the meshes here and changes little as a mesh
-  // moves: at most 4.3 times the generated mesh's on meshes sheared far past the reuse limit
-  // (verify fem-mesh-reuse; test FEMeshReuse.DoubtfulForcesOnAMovedMeshRegenerateIt). The
-  // one failed moved mesh seen (folded by the former path-dependent motion) gave 1.5.
+  // moves: within 2 % of the generated mesh's within the reuse limits, up to 8.5 times on meshes
+  // slid by 8 gaps (verify fem-mesh-reuse; test
+  // FEMeshReuse.DoubtfulForcesOnAMovedMeshRegenerateIt). The one failed moved mesh seen
+  // (folded by the former path-dependent motion) gave 1.5, about 1000 times.
   if (reuse && result.cycles.back().force_difference >
                    std::max(s.options.reuse_indicator_growth * s.generated_force_difference,
                             s.options.reuse_indicator_floor)) {
