@@ -252,7 +252,7 @@ TEST(FEMeshReuse, SlidingPastANeighbourRegeneratesTheMesh) {
   solver.solve(p.centers);
   // 0.1 of the gap: reused
   EXPECT_FALSE(solver.solve({p.centers[0], {{4.0 + 0.1 * gap, p.centers[1][1]}}}).remeshed);
-  // a whole gap along the surfaces: the gap's width hardly changes (by 0.03 %), the cells shear
+  // a whole gap along the surfaces: the gap's width changes by 1.3 % only, but its cells shear
   const auto slid = solver.solve({p.centers[0], {{4.0 + gap, p.centers[1][1]}}});
   EXPECT_TRUE(slid.remeshed) << slid.mesh_decision;
   // the pair translating together by the same amount: nothing shears
