@@ -59,36 +59,66 @@ std::string file_text(const std::string& path) {
   return s.str();
 }
 
+// The fields of each line of a CSV file.
+std::vector<std::vector<std::string>> csv_fields(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    rows.emplace_back();
+    std::stringstream columns(line);
+    for (std::string field; std::getline(columns, field, ',');)
+      rows.back().push_back(field);
+  }
+  return rows;
+}
+
+// The pair scene with `settings` run whole in ROOT/whole, and again in ROOT/parts "killed" 10
+// steps after its checkpoint at step 40 and resumed from that checkpoint.
+struct InterruptedRun {
+  std::string whole, parts;
+  RunResult reference, stopped, resumed;
+  Checkpoint checkpoint;
+  Scene resumed_scene;
+};
+
+InterruptedRun run_whole_and_interrupted(const std::filesystem::path& root,
+                                         const std::vector<std::string>& settings) {
+  std::filesystem::remove_all(root);
+  InterruptedRun run;
+  run.whole = (root / "whole").string();
+  run.parts = (root / "parts").string();
+  auto in_directory = [&](const std::string& directory) {
+    std::vector<std::string> overrides = settings;
+    overrides.push_back("Output/directory=" + directory);
+    return read_scene_from_string(pair_scene, overrides);
+  };
+  RunOptions options;
+  options.print = false;
+  run.reference = simulate(in_directory(run.whole), options);
+  RunOptions killed = options;
+  killed.checkpoint_every_steps = 40;
+  killed.kill_after_steps = 50;
+  run.stopped = simulate(in_directory(run.parts), killed);
+  run.checkpoint = read_checkpoint(run.parts);
+  run.resumed_scene = read_scene_from_string(run.checkpoint.scene_text, run.checkpoint.overrides,
+                                             run.checkpoint.scene_name);
+  RunOptions resumed_options = options;
+  resumed_options.resume = &run.checkpoint;
+  run.resumed = simulate(run.resumed_scene, resumed_options);
+  return run;
+}
+
 } // namespace
 
 TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOne) {
   const auto root = std::filesystem::temp_directory_path() / "magchain_checkpoint_test";
-  std::filesystem::remove_all(root);
-  const std::string whole = (root / "whole").string(), parts = (root / "parts").string();
-  RunOptions options;
-  options.print = false;
-
-  Scene scene = read_scene_from_string(pair_scene, {"Output/directory=" + whole});
-  const RunResult reference = simulate(scene, options);
+  const InterruptedRun run = run_whole_and_interrupted(root, {});
+  const RunResult &reference = run.reference, &resumed = run.resumed;
   ASSERT_TRUE(reference.completed) << reference.failure;
   ASSERT_GT(reference.steps, 60);
   ASSERT_GT(reference.magnetic_solves, 2);
-
-  // The same run, "killed" 10 steps after its checkpoint at step 40.
-  scene = read_scene_from_string(pair_scene, {"Output/directory=" + parts});
-  RunOptions killed = options;
-  killed.checkpoint_every_steps = 40;
-  killed.kill_after_steps = 50;
-  const RunResult stopped = simulate(scene, killed);
-  EXPECT_FALSE(stopped.completed);
-
-  const Checkpoint checkpoint = read_checkpoint(parts);
-  EXPECT_EQ(checkpoint.step, 40);
-  Scene again =
-      read_scene_from_string(checkpoint.scene_text, checkpoint.overrides, checkpoint.scene_name);
-  RunOptions resumed_options = options;
-  resumed_options.resume = &checkpoint;
-  const RunResult resumed = simulate(again, resumed_options);
+  EXPECT_FALSE(run.stopped.completed);
+  EXPECT_EQ(run.checkpoint.step, 40);
   ASSERT_TRUE(resumed.completed) << resumed.failure;
 
   EXPECT_EQ(resumed.steps, reference.steps);
@@ -107,29 +137,21 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOne) {
   EXPECT_EQ(resumed.steady.sigma_star, reference.steady.sigma_star);
   // The output files too (rows written between checkpoint and kill are not duplicated).
   for (const char* file : {"stress.csv", "cylinders.csv", "chain.csv", "particles.xmf"})
-    EXPECT_EQ(file_text(parts + "/" + file), file_text(whole + "/" + file)) << file;
+    EXPECT_EQ(file_text(run.parts + "/" + file), file_text(run.whole + "/" + file)) << file;
   // the log of magnetic solves: one row per solve, the same but for the wall times
   const auto solve_log = [](const std::string& directory) {
-    std::ifstream in(directory + "/magnetic_solves.csv");
-    std::vector<std::string> rows;
-    for (std::string line; std::getline(in, line);) {
-      std::vector<std::string> fields;
-      std::stringstream columns(line);
-      for (std::string field; std::getline(columns, field, ',');)
-        fields.push_back(field);
+    auto rows = csv_fields(directory + "/magnetic_solves.csv");
+    for (auto& fields : rows)
       if (fields.size() > 4)
         fields.erase(fields.begin() + 4); // wall_time_s
-      std::string row;
-      for (const auto& field : fields)
-        row += field + ",";
-      rows.push_back(row);
-    }
     return rows;
   };
-  const auto whole_log = solve_log(whole);
+  const auto whole_log = solve_log(run.whole);
   ASSERT_EQ(whole_log.size(), static_cast<std::size_t>(reference.magnetic_solves + 1));
-  EXPECT_EQ(whole_log[0].rfind("t,solve,remeshed,amg_rebuilt,error_indicator,", 0), 0u);
-  EXPECT_EQ(solve_log(parts), whole_log);
+  EXPECT_EQ(whole_log[0],
+            (std::vector<std::string>{"t", "solve", "remeshed", "amg_rebuilt", "error_indicator",
+                                      "largest_force_change", "mesh_decision"}));
+  EXPECT_EQ(solve_log(run.parts), whole_log);
   std::filesystem::remove_all(root);
 }
 
@@ -139,35 +161,15 @@ TEST(Checkpoint, ResumedRunEqualsTheUninterruptedOne) {
 // of the right-hand side; before, it started from a fresh mesh at its first solve).
 TEST(Checkpoint, ResumedFERunEqualsTheUninterruptedOne) {
   const auto root = std::filesystem::temp_directory_path() / "magchain_checkpoint_fe_test";
-  std::filesystem::remove_all(root);
-  const std::string whole = (root / "whole").string(), parts = (root / "parts").string();
   // reuse limits low enough that the mesh is regenerated several times, so that the mesh of
   // the checkpoint was not made at the initial centres
-  const std::vector<std::string> fe = {"Magnetics/solver=fe", "Magnetics/re-solve distance=1e-3",
-                                       "Magnetics/FE/reuse strain=0.02",
-                                       "Magnetics/FE/reuse shear=0.02"};
-  auto with = [&](std::vector<std::string> settings, const std::string& directory) {
-    settings.push_back("Output/directory=" + directory);
-    return settings;
-  };
-  RunOptions options;
-  options.print = false;
-  const RunResult reference =
-      simulate(read_scene_from_string(pair_scene, with(fe, whole)), options);
+  const InterruptedRun run = run_whole_and_interrupted(
+      root, {"Magnetics/solver=fe", "Magnetics/re-solve distance=1e-3",
+             "Magnetics/FE/reuse strain=0.02", "Magnetics/FE/reuse shear=0.02"});
+  const RunResult &reference = run.reference, &resumed = run.resumed;
   ASSERT_TRUE(reference.completed) << reference.failure;
-
-  RunOptions killed = options;
-  killed.checkpoint_every_steps = 40;
-  killed.kill_after_steps = 50;
-  simulate(read_scene_from_string(pair_scene, with(fe, parts)), killed);
-  const Checkpoint checkpoint = read_checkpoint(parts);
-  ASSERT_EQ(checkpoint.step, 40);
-  ASSERT_FALSE(checkpoint.magnetic.mesh_origin.empty());
-  Scene again =
-      read_scene_from_string(checkpoint.scene_text, checkpoint.overrides, checkpoint.scene_name);
-  RunOptions resumed_options = options;
-  resumed_options.resume = &checkpoint;
-  const RunResult resumed = simulate(again, resumed_options);
+  ASSERT_EQ(run.checkpoint.step, 40);
+  ASSERT_FALSE(run.checkpoint.magnetic.mesh_origin.empty());
   ASSERT_TRUE(resumed.completed) << resumed.failure;
 
   EXPECT_EQ(resumed.magnetic_solves, reference.magnetic_solves);
@@ -183,21 +185,15 @@ TEST(Checkpoint, ResumedFERunEqualsTheUninterruptedOne) {
     EXPECT_NEAR(resumed.cylinders[k].x, reference.cylinders[k].x, 1e-12);
     EXPECT_NEAR(resumed.cylinders[k].y, reference.cylinders[k].y, 1e-12);
   }
-  // the same mesh decisions, solve by solve (column 3: remeshed; 8: the decision)
+  // the same mesh decisions, solve by solve (columns remeshed and mesh_decision)
   const auto decisions = [](const std::string& directory) {
-    std::ifstream in(directory + "/magnetic_solves.csv");
     std::vector<std::string> rows;
-    for (std::string line; std::getline(in, line);) {
-      std::vector<std::string> fields;
-      std::stringstream columns(line);
-      for (std::string field; std::getline(columns, field, ',');)
-        fields.push_back(field);
-      rows.push_back(fields.size() > 7 ? fields[2] + " " + fields[7] : line);
-    }
+    for (const auto& fields : csv_fields(directory + "/magnetic_solves.csv"))
+      rows.push_back(fields.size() > 7 ? fields[2] + " " + fields[7] : "");
     return rows;
   };
-  const auto whole_decisions = decisions(whole);
-  EXPECT_EQ(decisions(parts), whole_decisions);
+  const auto whole_decisions = decisions(run.whole);
+  EXPECT_EQ(decisions(run.parts), whole_decisions);
   const long reused =
       std::count_if(whole_decisions.begin(), whole_decisions.end(),
                     [](const std::string& d) { return d.rfind("0 reused", 0) == 0; });
@@ -206,7 +202,7 @@ TEST(Checkpoint, ResumedFERunEqualsTheUninterruptedOne) {
   EXPECT_GT(reused, 2);
   // the mesh of the checkpoint was not made at the initial centres (else this test could not
   // tell a restored mesh from one made anew at the resumed run's first solve)
-  EXPECT_NE(checkpoint.magnetic.mesh_origin, again.particles.centers);
+  EXPECT_NE(run.checkpoint.magnetic.mesh_origin, run.resumed_scene.particles.centers);
   std::filesystem::remove_all(root);
 }
 
