@@ -323,6 +323,8 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
       p_[k] = done[c] ? 0.0 : r_[k] + beta[c] * (p_[k] - omega[c] * v_[k]);
       y_[k] = p_[k] / jacobi_[k];
     }
+    if (two_level_)
+      coarse_.add_correction(p_.data(), y_.data(), 2);
     apply_matrix(p, y_, v_, 1.0, theta_);
     const Pair r0v = dot(r0_, v_);
     for (int c = 0; c < 2; ++c)
@@ -333,6 +335,8 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
       s_[k] = r_[k] - alpha[c] * v_[k];
       z_[k] = s_[k] / jacobi_[k];
     }
+    if (two_level_)
+      coarse_.add_correction(s_.data(), z_.data(), 2);
     const Pair s2 = dot(s_, s_);
     bool half[2]; // converged at the half step: u += alpha y only
     for (int c = 0; c < 2; ++c)
@@ -359,6 +363,44 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
   }
   converged = done[0] && done[1];
   return it;
+}
+
+// The coarse correction's aggregates (the fluid particles by cell) and A_c = P^T A P of the
+// fluid rows of A: the diagonal, -theta c_ij to a fluid j and, through a boundary j's ghost
+// w_j = -sum_f beta_jf u_f, +theta c_ij beta_jf to its fluid f, lumped (the bodies' unknowns
+// aside: Jacobi alone).
+void ImplicitViscousStep::setup_coarse_correction(const ParticleArrays& p) {
+  const std::size_t n = p.size();
+  if (!coarse_.has_grid()) {
+    double y_min = 1e300, y_max = -1e300, spacing = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.is_fluid(i)) {
+        y_min = std::min(y_min, p.y[i]);
+        y_max = std::max(y_max, p.y[i]);
+        spacing = std::sqrt(p.current_volume[i]);
+      }
+    coarse_.set_grid(length_, y_min, y_max, aggregate_spacings_ * spacing, support_);
+  }
+  coarse_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.is_fluid(i))
+      coarse_.assign(i, p.x[i], p.y[i]);
+  const std::size_t stride = stride_;
+  const double theta = theta_;
+  coarse_.build([&](std::size_t i, const auto& emit) {
+    emit(i, p.mass[i] * inverse_kick_ + theta * row_sum_[i]);
+    for (std::uint32_t s = 0; s < count_[i]; ++s) {
+      const std::uint32_t j = column_[i * stride + s];
+      const double c = theta * coefficient_[i * stride + s];
+      if (p.is_fluid(j)) {
+        emit(j, -c);
+        continue;
+      }
+      // the ghost's -sum_f beta_jf u_f lumped onto i (sum_f beta_jf = 1): its fluid f lie
+      // within a support of j, and the coarse stencil keeps the kernel's reach
+      emit(i, c);
+    }
+  });
 }
 
 // l_c of a body unknown: 1 for V, a for omega (the rotation unknown is a omega).
@@ -695,6 +737,7 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
   body_count_ = bodies ? bodies->bodies.size() : 0;
   bodies_ = bodies;
   length_ = cells.length();
+  support_ = kernel.support;
   size_and_assemble(p, cells, kernel, viscous);
   inverse_kick_ = 1.0 / kick;
   theta_ = theta;
@@ -708,6 +751,8 @@ ImplicitViscousStep::apply(ParticleArrays& p, const CellList& cells, const Kerne
   summary.max_viscous_rate = fluid_rows(p, kick, theta, old_part);
   if (body_count_ > 0)
     body_rows(p, motions, loads, theta, old_part, threads);
+  if (two_level_)
+    setup_coarse_correction(p);
   summary.iterations =
       solve(p, b_, u_, tolerance, max_iterations, summary.relative_residual, summary.converged);
   if (body_count_ > 0) {

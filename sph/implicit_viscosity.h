@@ -27,7 +27,10 @@
 // (c_ij scaled by theta on the left, the old-velocity part (1 - theta) sum_j c_ij (w_j(v) -
 // v_i) added on the right) is strictly diagonally dominant (each row's diagonal exceeds the
 // sum of its off-diagonal magnitudes by m_i/k + 2 theta sum_j c_ij beta_ji) but not symmetric; it
-// is solved with Jacobi-preconditioned BiCGSTAB, both velocity components in one pass, on the
+// is solved with BiCGSTAB preconditioned by Jacobi or by Jacobi with the coarse correction of
+// coarse_correction.h (SPH/implicit viscous preconditioner = two-level: at dt nu / h^2 >> 1
+// the diffusion's long waves set Jacobi's iteration count), both velocity components in one
+// pass, on the
 // pair coefficients stored per row (ELLPACK), in single precision since the matrix-vector
 // products are limited by memory traffic (docs/performance.md). c_ij and beta_jf are rounded
 // once, at assembly, and every sum (diagonal, right-hand side, the final pair forces) uses
@@ -58,6 +61,7 @@
 #pragma once
 
 #include "cell_list.h"
+#include "coarse_correction.h"
 #include "fluid_forces.h"
 #include "particle_system.h"
 #include "rigid_boundary.h"
@@ -112,6 +116,13 @@ public:
         std::vector<BodyLoad>& loads, double tolerance, unsigned int max_iterations = 1000,
         ImplicitBodySystem* bodies = nullptr);
 
+  /// Jacobi (false) or Jacobi with the coarse correction of coarse_correction.h (true), whose
+  /// aggregates have a side of `aggregate_spacings` particle spacings.
+  void set_two_level(bool two_level, double aggregate_spacings = 4) {
+    two_level_ = two_level;
+    aggregate_spacings_ = aggregate_spacings;
+  }
+
 private:
   template <typename Kernel>
   bool assemble(const ParticleArrays& p, const CellList& cells, const Kernel& kernel,
@@ -124,6 +135,7 @@ private:
                            double kick, int threads);
   void rigid_ghost_parts(const ParticleArrays& p, const std::vector<RigidMotion>& motions);
   void old_viscous_part(const ParticleArrays& p);
+  void setup_coarse_correction(const ParticleArrays& p);
   double fluid_rows(const ParticleArrays& p, double kick, double theta, bool old_part);
   void body_rows(const ParticleArrays& p, const std::vector<RigidMotion>& motions,
                  const std::vector<BodyLoad>& loads, double theta, bool old_part, int threads);
@@ -173,10 +185,14 @@ private:
   // the solution, the right-hand side and the BiCGSTAB vectors
   std::vector<double> ghost_work_, u_, b_, r_, r0_, p_, v_, s_, t_, y_, z_;
   std::vector<double> jacobi_; // the preconditioner's diagonal, one per unknown
+  bool two_level_ = false;     // the coarse correction on top of Jacobi
+  double aggregate_spacings_ = 4;
+  CoarseCorrection coarse_;
   std::vector<BodyLoad> scratch_;
   // Monolithic body coupling: 3 unknowns per solved body after the 2n particle entries.
   std::size_t particle_entries_ = 0, body_count_ = 0;
   double length_ = 0;
+  double support_ = 0; // the kernel's
   const ImplicitBodySystem* bodies_ = nullptr;
   std::vector<std::int32_t> slot_of_body_; // body index -> its slot in bodies_, -1: none
   std::vector<std::int32_t> body_slot_;    // per boundary particle: its body's slot, -1: none

@@ -5,6 +5,7 @@
 
 #include "kernel.h"
 
+#include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -27,10 +28,12 @@ struct PressureProjection::Linear {
   // coupling: per entry its unknown, body slot and V_i G_is (3); per slot the free inverse
   // inertia (0 where prescribed) and the sums G^T x
   std::vector<int> coupling_row, coupling_slot;
-  std::vector<double> coupling_weight, inverse_inertia, body_sum;
+  // mobility: (M + k (R + D))^-1 over the free components (3 slots x 3 slots, row-major)
+  std::vector<double> coupling_weight, mobility, body_sum, body_change;
   double coupling_scale = 0; // 2 rho0
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> cholesky;
   Eigen::VectorXd cholesky_in, cholesky_out;
+  CoarseCorrection coarse; // two-level: the aggregates' correction (coarse_correction.h)
 
   // connected components of the fluid-fluid graph (pockets enclosed between bodies): each
   // has its own constant null vector, so every vector is kept mean-free per component
@@ -75,7 +78,21 @@ struct PressureProjection::Linear {
       v[k] -= component_sum[component[k]];
   }
   std::vector<int> queue;
-  // y = P (A + 2 rho0 W M^-1 W^T) x, P the mean-free projection
+  // body_sum = W^T x (per slot: sum_i V_i G_is x_i), body_change = scale B body_sum
+  void body_response(const std::vector<double>& x, double scale) {
+    std::fill(body_sum.begin(), body_sum.end(), 0.0);
+    for (std::size_t e = 0; e < coupling_row.size(); ++e)
+      for (int c = 0; c < 3; ++c)
+        body_sum[3 * coupling_slot[e] + c] += coupling_weight[3 * e + c] * x[coupling_row[e]];
+    const std::size_t unknowns = body_sum.size();
+    for (std::size_t r = 0; r < unknowns; ++r) {
+      double v = 0;
+      for (std::size_t c = 0; c < unknowns; ++c)
+        v += mobility[r * unknowns + c] * body_sum[c];
+      body_change[r] = scale * v;
+    }
+  }
+  // y = P (A + 2 rho0 W B W^T) x, P the mean-free projection, B the bodies' mobility
   void apply(const std::vector<double>& x, std::vector<double>& y) {
     const std::size_t m = size();
     const bool parallel = m >= parallel_threshold;
@@ -87,26 +104,23 @@ struct PressureProjection::Linear {
       y[k] = v;
     }
     if (!coupling_row.empty()) {
-      std::fill(body_sum.begin(), body_sum.end(), 0.0);
-      for (std::size_t e = 0; e < coupling_row.size(); ++e)
-        for (int c = 0; c < 3; ++c)
-          body_sum[3 * coupling_slot[e] + c] += coupling_weight[3 * e + c] * x[coupling_row[e]];
-      for (std::size_t c = 0; c < body_sum.size(); ++c)
-        body_sum[c] *= coupling_scale * inverse_inertia[c];
+      body_response(x, coupling_scale);
       for (std::size_t e = 0; e < coupling_row.size(); ++e) {
         double v = 0;
         for (int c = 0; c < 3; ++c)
-          v += coupling_weight[3 * e + c] * body_sum[3 * coupling_slot[e] + c];
+          v += coupling_weight[3 * e + c] * body_change[3 * coupling_slot[e] + c];
         y[coupling_row[e]] += v;
       }
     }
     remove_means(y);
   }
-  // z = P M^-1 r (Jacobi, or the incomplete Cholesky factor of A)
-  void precondition(const std::vector<double>& r, std::vector<double>& z, bool incomplete) {
+  // z = P M^-1 r (Jacobi, Jacobi with the coarse correction, or the incomplete Cholesky
+  // factor of A)
+  void precondition(const std::vector<double>& r, std::vector<double>& z,
+                    PressurePreconditioner kind) {
     const std::size_t m = size();
     const bool parallel = m >= parallel_threshold;
-    if (incomplete) {
+    if (kind == PressurePreconditioner::incomplete_cholesky) {
       cholesky_in = Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(m));
       cholesky_out = cholesky.solve(cholesky_in);
       std::copy(cholesky_out.data(), cholesky_out.data() + m, z.begin());
@@ -114,6 +128,8 @@ struct PressureProjection::Linear {
 #pragma omp parallel for schedule(static) if (parallel)
       for (std::size_t k = 0; k < m; ++k)
         z[k] = r[k] / diagonal[k];
+      if (kind == PressurePreconditioner::two_level)
+        coarse.add_correction(r.data(), z.data(), 1);
     }
     remove_means(z);
   }
@@ -126,7 +142,8 @@ struct PressureProjection::Linear {
     return sum;
   }
   // Preconditioned conjugate gradients on the mean-free subspace, from `solution`.
-  ProjectionSummary solve(double tolerance, unsigned int max_iterations, bool incomplete) {
+  ProjectionSummary solve(double tolerance, unsigned int max_iterations,
+                          PressurePreconditioner kind) {
     const std::size_t m = size();
     const bool parallel = m >= parallel_threshold;
     for (std::vector<double>* v : {&residual, &preconditioned, &direction, &product})
@@ -138,7 +155,7 @@ struct PressureProjection::Linear {
       residual[k] = rhs[k] - product[k];
     const double target = tolerance * tolerance * dot(rhs, rhs);
     double r2 = dot(residual, residual);
-    precondition(residual, preconditioned, incomplete);
+    precondition(residual, preconditioned, kind);
     direction = preconditioned;
     double rz = dot(residual, preconditioned);
     unsigned int it = 0;
@@ -154,7 +171,7 @@ struct PressureProjection::Linear {
         residual[k] -= alpha * product[k];
       }
       r2 = dot(residual, residual);
-      precondition(residual, preconditioned, incomplete);
+      precondition(residual, preconditioned, kind);
       const double rz_next = dot(residual, preconditioned);
       const double beta = rz_next / rz;
       rz = rz_next;
@@ -195,6 +212,7 @@ void PressureProjection::assemble(const ParticleArrays& p, const CellList& cells
   const std::size_t n = p.size();
   const double* volume = p.current_volume.data();
   length_ = cells.length();
+  support_ = kernel.support;
   if (pressure_.size() != n) {
     pressure_.assign(n, 0.0);
     increment_.assign(n, 0.0);
@@ -480,29 +498,27 @@ void PressureProjection::add_old_pressure_gradient(ParticleArrays& p,
 
 void PressureProjection::setup_body_coupling(const ParticleArrays& p,
                                              const std::vector<RigidMotion>& motions,
-                                             const ImplicitBodySystem* bodies,
-                                             double rest_density) {
+                                             const ImplicitBodySystem* bodies, double rest_density,
+                                             double kick) {
   Linear& l = *linear_;
   l.coupling_row.clear();
   l.coupling_slot.clear();
   l.coupling_weight.clear();
   const std::size_t slots = bodies ? bodies->bodies.size() : 0;
-  l.inverse_inertia.assign(3 * slots, 0.0);
   l.body_sum.assign(3 * slots, 0.0);
+  l.body_change.assign(3 * slots, 0.0);
   l.coupling_scale = 2.0 * rest_density;
   slot_of_body_.assign(motions.size(), -1);
   bool any = false;
-  for (std::size_t s = 0; s < slots; ++s) {
-    const ImplicitBody& body = bodies->bodies[s];
+  for (std::size_t s = 0; s < slots; ++s)
     for (int c = 0; c < 3; ++c)
-      if (body.free[c] && body.inertia[c] > 0) {
-        l.inverse_inertia[3 * s + c] = 1.0 / body.inertia[c];
-        slot_of_body_[body.body] = static_cast<std::int32_t>(s);
+      if (bodies->bodies[s].free[c] && bodies->bodies[s].inertia[c] > 0) {
+        slot_of_body_[bodies->bodies[s].body] = static_cast<std::int32_t>(s);
         any = true;
       }
-  }
   if (!any)
     return;
+  set_body_mobility(*bodies, kick);
   // V_i G_is: the divergence at i of body s's unit rigid velocities (V_x, V_y, omega), and
   // (times 2 dp_i) the mirrored pressure's force and torque about the centre on it
   const std::size_t n = p.size(), stride = stride_;
@@ -538,13 +554,69 @@ void PressureProjection::setup_body_coupling(const ParticleArrays& p,
   for (std::size_t e = 0; e < l.coupling_row.size(); ++e)
     for (int c = 0; c < 3; ++c)
       l.diagonal[l.coupling_row[e]] += l.coupling_scale *
-                                       l.inverse_inertia[3 * l.coupling_slot[e] + c] *
+                                       l.mobility[(3 * l.coupling_slot[e] + c) * (3 * slots + 1)] *
                                        l.coupling_weight[3 * e + c] * l.coupling_weight[3 * e + c];
+}
+
+// B = (M + k (R + D))^-1 over the free components (0 elsewhere): a body's velocity change
+// dQ = k B F under a load F, at the backward-Euler contact and film resistance R of the
+// viscous solve's body rows and the traction correction D, so that the pressure's push on a
+// body meets the contact's resistance within the step (with M^-1 alone the contact acted on
+// it only a step later).
+void PressureProjection::set_body_mobility(const ImplicitBodySystem& bodies, double kick) {
+  Linear& l = *linear_;
+  const std::size_t unknowns = 3 * bodies.bodies.size();
+  Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(unknowns, unknowns);
+  std::vector<bool> free(unknowns, false);
+  for (std::size_t row = 0; row < unknowns; ++row) {
+    const ImplicitBody& body = bodies.bodies[row / 3];
+    free[row] = body.free[row % 3] && body.inertia[row % 3] > 0;
+    matrix(row, row) = body.inertia[row % 3] + (row % 3 == 2 ? kick * body.rotational_damping : 0);
+  }
+  if (bodies.resistance && bodies.resistance->resistance.size() == unknowns * unknowns)
+    for (std::size_t r = 0; r < unknowns; ++r)
+      for (std::size_t c = 0; c < unknowns; ++c)
+        matrix(r, c) += kick * bodies.resistance->resistance[r * unknowns + c];
+  for (std::size_t r = 0; r < unknowns; ++r) // prescribed components: no response
+    for (std::size_t c = 0; c < unknowns; ++c)
+      if (!free[r] || !free[c])
+        matrix(r, c) = r == c ? 1.0 : 0.0;
+  const Eigen::MatrixXd inverse =
+      matrix.ldlt().solve(Eigen::MatrixXd::Identity(unknowns, unknowns));
+  l.mobility.assign(unknowns * unknowns, 0.0);
+  for (std::size_t r = 0; r < unknowns; ++r)
+    for (std::size_t c = 0; c < unknowns; ++c)
+      if (free[r] && free[c])
+        l.mobility[r * unknowns + c] = inverse(r, c);
+}
+
+// The two-level preconditioner's aggregates (cells of the fluid's extent) and A_c = P^T A P.
+void PressureProjection::setup_coarse_correction(const ParticleArrays& p) {
+  Linear& l = *linear_;
+  const std::size_t n = p.size();
+  if (!l.coarse.has_grid()) {
+    double y_min = 1e300, y_max = -1e300, spacing = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.is_fluid(i)) {
+        y_min = std::min(y_min, p.y[i]);
+        y_max = std::max(y_max, p.y[i]);
+        spacing = std::sqrt(p.current_volume[i]);
+      }
+    l.coarse.set_grid(length_, y_min, y_max, aggregate_spacings_ * spacing, support_);
+  }
+  l.coarse.resize(l.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (fluid_index_[i] >= 0)
+      l.coarse.assign(static_cast<std::size_t>(fluid_index_[i]), p.x[i], p.y[i]);
+  l.coarse.build([&l](std::size_t k, const auto& emit) {
+    for (int e = l.outer[k]; e < l.outer[k + 1]; ++e)
+      emit(static_cast<std::size_t>(l.inner[e]), l.values[e]);
+  });
 }
 
 ProjectionSummary PressureProjection::project(ParticleArrays& p, double kick, double rest_density,
                                               const std::vector<RigidMotion>& motions,
-                                              const ImplicitBodySystem* bodies,
+                                              ImplicitBodySystem* bodies,
                                               std::vector<BodyLoad>& loads, double tolerance,
                                               unsigned int max_iterations) {
   const std::size_t n = p.size();
@@ -618,16 +690,25 @@ ProjectionSummary PressureProjection::project(ParticleArrays& p, double kick, do
   }
   l.remove_means(l.rhs);
   l.remove_means(l.solution);
-  setup_body_coupling(p, motions, bodies, rest_density);
+  setup_body_coupling(p, motions, bodies, rest_density, kick);
   const bool incomplete = preconditioner_ == PressurePreconditioner::incomplete_cholesky;
   if (incomplete) {
     const MappedMatrix matrix(unknowns, unknowns, static_cast<Eigen::Index>(l.values.size()),
                               l.outer.data(), l.inner.data(), l.values.data());
     l.cholesky.compute(matrix);
   }
-  ProjectionSummary summary = l.solve(tolerance, max_iterations, incomplete);
+  if (preconditioner_ == PressurePreconditioner::two_level)
+    setup_coarse_correction(p);
+  ProjectionSummary summary = l.solve(tolerance, max_iterations, preconditioner_);
   summary.divergence_before = max_divergence;
   l.remove_means(l.solution);
+  if (bodies && !l.coupling_row.empty()) {
+    // the bodies' velocities after the correction, q* + k B F(dp), F = 2 W^T dp: the body
+    // update evaluates R and D there (backward Euler)
+    l.body_response(l.solution, 2.0 * kick);
+    for (std::size_t k = 0; k < l.body_change.size() && k < bodies->new_velocity.size(); ++k)
+      bodies->new_velocity[k] += l.body_change[k];
+  }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t i = 0; i < n; ++i) {
     const std::int64_t k = fluid_index_[i];

@@ -32,8 +32,9 @@
 //   sum_j c_ij (dp_i - dp_j) = -rho0 V_i div(u*)_i / k
 // is symmetric positive semi-definite, singular by the constant (periodic in x, Neumann at
 // every boundary): it is solved on the mean-free subspace (right-hand side, iterates and
-// preconditioned residuals made mean-free) by preconditioned conjugate gradients (Jacobi, or
-// Eigen's incomplete Cholesky factor of the Laplacian), warm-started from the last step's dp.
+// preconditioned residuals made mean-free) by preconditioned conjugate gradients (Jacobi,
+// Jacobi with the coarse correction of coarse_correction.h, or Eigen's incomplete Cholesky
+// factor of the Laplacian), warm-started from the last step's dp.
 // Each row gains V_i dp_i / (c^2 k^2): the equation of state of the weakly compressible
 // step taken implicitly (p^{n+1} = p^n - rho0 c^2 k div(u^{n+1}) gives exactly this
 // Helmholtz form), c the scene's speed of sound (FluidModel::speed_of_sound): the density
@@ -46,12 +47,16 @@
 // global mean only, such a pocket's block is inconsistent and the iteration diverged: held
 // Table 1 chain at a/dp = 18.75, step 4).
 // Bodies solved with the fluid (the monolithic viscous step) are in the same system: dp
-// changes a free body's velocity by dQ = k M^-1 F(dp), F the mirrored pressure's load
+// changes a free body's velocity by dQ = k B F(dp), F the mirrored pressure's load
 // F_s = 2 sum_i V_i dp_i G_is (force, torque about the centre), G_is the divergence at i of
-// the body's unit rigid velocities; that dQ enters the divergence, so the system becomes
-//   (A + 2 rho0 W M^-1 W^T) dp = b,   W_is = V_i G_is,
-// still symmetric (a rank-3 term per body, applied matrix-free). Leaving dQ out (the body
-// updated after the fluid under the load of dp) is unstable for a neutrally buoyant
+// the body's unit rigid velocities, B = (M + k (R + D))^-1 the bodies' mobility at the
+// backward-Euler contact and film resistance R and traction correction D of the viscous
+// step's body rows (so that the contact resists the pressure's push within the step); that
+// dQ enters the divergence, so the system becomes
+//   (A + 2 rho0 W B W^T) dp = b,   W_is = V_i G_is,
+// still symmetric (a term of rank 3 per body, applied matrix-free), and the bodies' solved
+// velocities become q* + dQ, where the body update evaluates R and D. Leaving dQ out (the
+// body updated after the fluid under the load of dp) is unstable for a neutrally buoyant
 // cylinder (added mass; cases/free_cylinder_shear.prm stopped at step 571-613).
 // The pressure pairs are antisymmetric (fluid momentum conserved); the fluid-boundary pairs'
 // reactions are the bodies' pressure loads (torque with the pair-midpoint lever, as in
@@ -66,6 +71,7 @@
 #pragma once
 
 #include "cell_list.h"
+#include "coarse_correction.h"
 #include "implicit_viscosity.h"
 #include "particle_system.h"
 #include "rigid_boundary.h"
@@ -76,7 +82,7 @@
 
 namespace magchain::sph {
 
-enum class PressurePreconditioner { jacobi, incomplete_cholesky };
+enum class PressurePreconditioner { jacobi, incomplete_cholesky, two_level };
 
 struct ProjectionSummary {
   unsigned int iterations = 0;  // conjugate-gradient iterations of this step
@@ -106,14 +112,16 @@ public:
   /// Solves for dp from u* = v + k a (fluid), corrects a and the loads, p^{n+1} = p^n + dp,
   /// and writes p^{n+1} into p.pressure of the fluid particles.
   ProjectionSummary project(ParticleArrays& p, double kick, double rest_density,
-                            const std::vector<RigidMotion>& motions,
-                            const ImplicitBodySystem* bodies, std::vector<BodyLoad>& loads,
-                            double tolerance, unsigned int max_iterations);
+                            const std::vector<RigidMotion>& motions, ImplicitBodySystem* bodies,
+                            std::vector<BodyLoad>& loads, double tolerance,
+                            unsigned int max_iterations);
   /// p^n of every particle (boundary particles: 0), in the particles' current order.
   const std::vector<double>& pressure() const { return pressure_; }
   void set_preconditioner(PressurePreconditioner preconditioner) {
     preconditioner_ = preconditioner;
   }
+  /// Side of the two-level preconditioner's aggregates, in particle spacings.
+  void set_aggregate_spacings(double spacings) { aggregate_spacings_ = spacings; }
   void set_density_relaxation(double alpha) { density_relaxation_ = alpha; }
   /// c of the implicit equation of state (0: incompressible).
   void set_compressibility_speed(double c) { compressibility_speed_ = c; }
@@ -130,14 +138,18 @@ private:
   double add_gradient(ParticleArrays& p, const std::vector<double>& field,
                       const std::vector<RigidMotion>& motions, std::vector<BodyLoad>& loads) const;
 
+  void setup_coarse_correction(const ParticleArrays& p);
   // The monolithic bodies' rows of the pressure system (see the top of this file).
   void setup_body_coupling(const ParticleArrays& p, const std::vector<RigidMotion>& motions,
-                           const ImplicitBodySystem* bodies, double rest_density);
+                           const ImplicitBodySystem* bodies, double rest_density, double kick);
+  void set_body_mobility(const ImplicitBodySystem& bodies, double kick);
 
   std::size_t stride_ = 64;
   std::vector<std::int32_t> slot_of_body_; // body -> its slot in the bodies' system, -1: none
   double length_ = 0;
+  double support_ = 0; // the kernel's
   PressurePreconditioner preconditioner_ = PressurePreconditioner::jacobi;
+  double aggregate_spacings_ = 4; // two-level: the aggregates' side in particle spacings
   std::vector<std::uint32_t> count_, column_;     // ELLPACK rows (fluid particles)
   std::vector<double> weight_x_, weight_y_;       // V_j grad_i W_ij
   std::vector<double> laplacian_;                 // c_ij (0 for boundary j); boundary rows: beta

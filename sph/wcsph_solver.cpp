@@ -134,6 +134,7 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
   }
   if (implicit && rates_.finite) {
     const double kick = first_step_ ? 0.5 * planned_dt_ : planned_dt_;
+    implicit_viscosity_.set_two_level(fluid_.implicit_viscous_two_level);
     implicit_summary_ = implicit_viscosity_.apply(
         p, cells_, kernel, viscous, kick, fluid_.implicit_viscous_theta, motions, loads_,
         fluid_.implicit_viscous_tolerance, 1000, implicit_bodies_);

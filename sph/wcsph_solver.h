@@ -37,6 +37,7 @@ struct FluidModel {
   bool implicit_viscosity = false;           // implicit viscous step (implicit_viscosity.h)
   double implicit_viscous_theta = 1;         // its theta: 1 backward Euler, 1/2 Crank-Nicolson
   double implicit_viscous_tolerance = 1e-8;  // BiCGSTAB relative residual
+  bool implicit_viscous_two_level = false;   // its preconditioner: Jacobi + coarse correction
   // Pressure projection (projection_step.h) instead of the equation of state; needs the
   // implicit viscous step. The density is then rho0 and speed_of_sound plays no part.
   bool projection = false;

@@ -16,7 +16,8 @@ deal_ii_setup_target(magchain_stokes_reference)
 target_link_libraries(magchain_stokes_reference magchain_fem)
 
 file(GLOB MAGCHAIN_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studies/*.cpp)
-add_executable(magchain-verify main.cpp results_table.cpp case_runner.cpp ${MAGCHAIN_STUDY_SOURCES})
+add_executable(magchain-verify main.cpp results_table.cpp case_runner.cpp case_checkpoint.cpp
+                               ${MAGCHAIN_STUDY_SOURCES})
 target_link_libraries(magchain-verify magchain_core magchain_reference magchain_stokes_reference)
 # verify saos runs its cases as `magchain run` child processes.
 target_compile_definitions(magchain-verify PRIVATE MAGCHAIN_BINARY="$<TARGET_FILE:magchain>")

@@ -441,6 +441,10 @@ void declare_sph(ParameterHandler& prm) {
                     "acoustic CFL and contact limits only (sph/implicit_viscosity.h)");
   prm.declare_entry("implicit viscous tolerance", "1e-8", Anything(),
                     "Relative residual |r|/|b| at which the implicit viscous solve stops");
+  prm.declare_entry("implicit viscous preconditioner", "jacobi", Selection("jacobi|two-level"),
+                    "Preconditioner of the implicit viscous BiCGSTAB: jacobi; two-level: Jacobi "
+                    "with a coarse correction on aggregates of the fluid "
+                    "(sph/coarse_correction.h)");
   prm.declare_entry("body coupling", "partitioned", Selection("partitioned|monolithic"),
                     "How the free cylinders' velocities follow the implicit viscous step: "
                     "partitioned: Newton-Euler after the fluid, under its loads at t_n (stable "
@@ -459,8 +463,11 @@ void declare_sph(ParameterHandler& prm) {
       "stability of the shift (src/run/channel_flow.cpp)");
   prm.declare_entry("pressure tolerance", "1e-6", Anything(),
                     "Relative residual |r|/|b| at which the projection's pressure solve stops");
-  prm.declare_entry("pressure preconditioner", "jacobi", Selection("jacobi|incomplete cholesky"),
-                    "Preconditioner of the projection's conjugate gradients (Eigen)");
+  prm.declare_entry("pressure preconditioner", "jacobi",
+                    Selection("jacobi|incomplete cholesky|two-level"),
+                    "Preconditioner of the projection's conjugate gradients: jacobi; incomplete "
+                    "cholesky (Eigen's factor of the Laplacian); two-level: Jacobi with a coarse "
+                    "correction on aggregates of the fluid (sph/coarse_correction.h)");
   prm.declare_entry("threads", "0", Anything(),
                     "Threads of the SPH loops (OpenMP) and of the FE solver's assembly and force "
                     "integrals (deal.II tasks); 0 = all cores");
@@ -501,12 +508,12 @@ void parse_sph(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   scene.sph.implicit_viscous_theta = viscous_step == "crank-nicolson" ? 0.5 : 1.0;
   scene.sph.implicit_viscous_tolerance =
       quantity(prm, "SPH", "implicit viscous tolerance", Dimension::dimensionless);
+  scene.sph.implicit_viscous_two_level = prm.get("implicit viscous preconditioner") == "two-level";
   scene.sph.monolithic_body_coupling = prm.get("body coupling") == "monolithic";
   scene.sph.projection = prm.get("pressure step") == "projection";
   scene.sph.projection_tolerance =
       quantity(prm, "SPH", "pressure tolerance", Dimension::dimensionless);
-  scene.sph.projection_incomplete_cholesky =
-      prm.get("pressure preconditioner") == "incomplete cholesky";
+  scene.sph.projection_preconditioner = prm.get("pressure preconditioner");
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
 }
 

@@ -106,16 +106,17 @@ struct SPHSettings {
   // tau of its shift dv~ = tau/2 b: false, the run's dt; true, the explicit step's dt
   bool transport_shift_explicit_step = false;
   double cfl_number = 0.25;
-  double viscous_time_step_factor = 0.125;     // dt <= factor h^2 / nu
-  bool corrected_viscosity = true;             // second-moment corrected Morris operator
-  bool implicit_viscosity = false;             // implicit viscous step (implicit_viscosity.h)
-  double implicit_viscous_theta = 1.0;         // 1: backward Euler, 1/2: Crank-Nicolson
-  double implicit_viscous_tolerance = 1e-8;    // BiCGSTAB: |r| <= tolerance |b|
-  bool monolithic_body_coupling = false;       // free cylinders' velocities solved with the fluid's
-  bool projection = false;                     // SPH/pressure step = projection (projection_step.h)
-  double projection_tolerance = 1e-6;          // its conjugate gradients: |r| <= tolerance |b|
-  bool projection_incomplete_cholesky = false; // its preconditioner (else Jacobi)
-  int threads = 0;                             // 0 = all cores
+  double viscous_time_step_factor = 0.125;  // dt <= factor h^2 / nu
+  bool corrected_viscosity = true;          // second-moment corrected Morris operator
+  bool implicit_viscosity = false;          // implicit viscous step (implicit_viscosity.h)
+  double implicit_viscous_theta = 1.0;      // 1: backward Euler, 1/2: Crank-Nicolson
+  double implicit_viscous_tolerance = 1e-8; // BiCGSTAB: |r| <= tolerance |b|
+  bool implicit_viscous_two_level = false;  // its preconditioner: two-level (else Jacobi)
+  bool monolithic_body_coupling = false;    // free cylinders' velocities solved with the fluid's
+  bool projection = false;                  // SPH/pressure step = projection (projection_step.h)
+  double projection_tolerance = 1e-6;       // its conjugate gradients: |r| <= tolerance |b|
+  std::string projection_preconditioner = "jacobi"; // jacobi|incomplete cholesky|two-level
+  int threads = 0;                                  // 0 = all cores
   /// SPH/viscous step as written in the case file: explicit | implicit | crank-nicolson
   std::string viscous_step() const {
     return !implicit_viscosity ? "explicit"

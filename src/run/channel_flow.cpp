@@ -103,10 +103,13 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   fluid.implicit_viscosity = scene.sph.implicit_viscosity;
   fluid.implicit_viscous_theta = scene.sph.implicit_viscous_theta;
   fluid.implicit_viscous_tolerance = scene.sph.implicit_viscous_tolerance;
+  fluid.implicit_viscous_two_level = scene.sph.implicit_viscous_two_level;
   fluid.projection = scene.sph.projection;
   fluid.projection_tolerance = scene.sph.projection_tolerance;
-  fluid.projection_preconditioner = scene.sph.projection_incomplete_cholesky
+  fluid.projection_preconditioner = scene.sph.projection_preconditioner == "incomplete cholesky"
                                         ? sph::PressurePreconditioner::incomplete_cholesky
+                                    : scene.sph.projection_preconditioner == "two-level"
+                                        ? sph::PressurePreconditioner::two_level
                                         : sph::PressurePreconditioner::jacobi;
   fluid.body_force_x = scene.flow.body_force;
   // Constant time step: acoustic CFL with the wall speed, and the viscous limit. The explicit

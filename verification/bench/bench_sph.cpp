@@ -22,15 +22,24 @@
 
 namespace {
 
-enum class Step { explicit_viscosity, implicit_viscosity, projection, projection_cholesky };
+enum class Step {
+  explicit_viscosity,
+  implicit_viscosity,
+  projection,
+  projection_cholesky,
+  projection_two_level
+};
 
 magchain::Scene table1_channel(double particles_per_radius, Step step) {
   const bool implicit_viscosity = step != Step::explicit_viscosity;
-  const std::string pressure = step == Step::projection ? " set pressure step = projection\n"
-                               : step == Step::projection_cholesky
-                                   ? " set pressure step = projection\n"
-                                     " set pressure preconditioner = incomplete cholesky\n"
-                                   : "";
+  const std::string pressure =
+      step == Step::projection             ? " set pressure step = projection\n"
+      : step == Step::projection_cholesky  ? " set pressure step = projection\n"
+                                             " set pressure preconditioner = incomplete cholesky\n"
+      : step == Step::projection_two_level ? " set pressure step = projection\n"
+                                             " set pressure preconditioner = two-level\n"
+                                             " set implicit viscous preconditioner = two-level\n"
+                                           : "";
   const std::string domain = "subsection Domain\n set length = 0.0125\n set height = 0.025\nend\n";
   const std::string fluid =
       implicit_viscosity
@@ -50,7 +59,8 @@ void fluid_step(benchmark::State& state, double particles_per_radius, Step step)
   const int threads = static_cast<int>(state.range(0));
   omp_set_num_threads(threads);
   const bool implicit_viscosity = step != Step::explicit_viscosity;
-  const bool projection = step == Step::projection || step == Step::projection_cholesky;
+  const bool projection = step == Step::projection || step == Step::projection_cholesky ||
+                          step == Step::projection_two_level;
   const magchain::Scene scene = table1_channel(particles_per_radius, step);
   magchain::ChannelFlow flow = magchain::build_channel_flow(scene);
   std::vector<magchain::sph::RigidMotion> motions;
@@ -109,6 +119,12 @@ BENCHMARK_CAPTURE(fluid_step, projection_70k_paper_resolution, 18.75, Step::proj
     ->MinTime(5.0);
 BENCHMARK_CAPTURE(fluid_step, projection_cholesky_70k_paper_resolution, 18.75,
                   Step::projection_cholesky)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5.0);
+BENCHMARK_CAPTURE(fluid_step, projection_two_level_70k_paper_resolution, 18.75,
+                  Step::projection_two_level)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -9,23 +9,21 @@
 // (labels fe_mn0.16_a9 etc.) runs some cases and keeps the table's other rows.
 #include "src/input/scene.h"
 #include "src/run/simulation.h"
+#include "verification/case_checkpoint.h"
 #include "verification/case_runner.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
 
 #include "src/input/input_error.h"
-#include "src/run/checkpoint.h"
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
 
 namespace magchain::verification {
 namespace {
-namespace fs = std::filesystem;
 
 struct Table1Case {
   std::string magnetics; // fe | sph | sph-interface (Magnetics/SPH formulation = interface)
@@ -152,19 +150,11 @@ int run_table1(const StudyOptions& options) {
         // One case at a time (workers = 1): the run's own header and progress lines (time,
         // steps/s, ETA) follow the runner's "started" line.
         run_options.print = true;
-        // A run stopped before it finished (no summary.json) continues from its
-        // checkpoint, if that was written for this very scene.
-        std::optional<Checkpoint> checkpoint;
-        if (fs::exists(checkpoint_path(directory)) && !fs::exists(directory + "/summary.json")) {
-          checkpoint = read_checkpoint(directory);
-          if (checkpoint->scene_text == scene.source_text && checkpoint->overrides == overrides) {
-            run_options.resume = &*checkpoint;
-            std::cerr << "table1: " << c.label() << ": continuing from the checkpoint at step "
-                      << checkpoint->loop.step << "\n";
-          }
-        }
-        if (!run_options.resume)
-          fs::remove_all(directory);
+        // A run stopped before it finished continues from its checkpoint.
+        const std::optional<Checkpoint> checkpoint =
+            checkpoint_to_continue(directory, scene, "table1", c.label());
+        if (checkpoint)
+          run_options.resume = &*checkpoint;
         const RunResult result = simulate(scene, run_options);
         const double reference = kang_reference(c.mason);
         const double sigma = result.steady.sigma_star;

@@ -1,0 +1,114 @@
+// The coarse-space correction of the particles' linear systems (coarse_correction.h).
+#include "coarse_correction.h"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace magchain::sph {
+
+struct CoarseCorrection::Factor {
+  Eigen::SparseMatrix<double> matrix;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool analysed = false;
+  std::vector<Eigen::Triplet<double>> triplets;
+  mutable Eigen::MatrixXd rhs, solution;
+};
+
+CoarseCorrection::CoarseCorrection() : factor_(std::make_unique<Factor>()) {}
+CoarseCorrection::~CoarseCorrection() = default;
+CoarseCorrection::CoarseCorrection(CoarseCorrection&&) noexcept = default;
+CoarseCorrection& CoarseCorrection::operator=(CoarseCorrection&&) noexcept = default;
+
+void CoarseCorrection::set_grid(double length, double y_min, double y_max, double side,
+                                double range) {
+  if (!(length > 0) || !(y_max > y_min) || !(side > 0) || !(range >= 0))
+    throw std::invalid_argument("CoarseCorrection: the grid needs a positive extent and side");
+  rows_ = std::max(1, static_cast<int>(std::ceil((y_max - y_min) / side)));
+  cell_y_ = (y_max - y_min) / rows_;
+  columns_ = std::max(1, static_cast<int>(std::lround(length / side)));
+  cell_x_ = length / columns_;
+  // the stencil reaches every coupled cell; at least 2 reach + 1 columns, so that its
+  // periodic images are distinct cells
+  reach_ = std::max(1, static_cast<int>(std::ceil(range / std::min(cell_x_, cell_y_))));
+  if (columns_ < 2 * reach_ + 1) {
+    columns_ = 2 * reach_ + 1;
+    cell_x_ = length / columns_;
+  }
+  slots_ = (2 * reach_ + 1) * (2 * reach_ + 1);
+  y_min_ = y_min;
+  factor_->analysed = false;
+}
+
+void CoarseCorrection::assign(std::size_t k, double x, double y) {
+  int column = static_cast<int>(std::floor(x / cell_x_)) % columns_;
+  if (column < 0)
+    column += columns_;
+  const int row = std::clamp(static_cast<int>(std::floor((y - y_min_) / cell_y_)), 0, rows_ - 1);
+  aggregate_[k] = row * columns_ + column;
+}
+
+void CoarseCorrection::factor() {
+  // A_c(I, J) = (S(I, J) + S(J, I)) / 2 on the stencil's fixed pattern; an empty aggregate
+  // (a cell inside a body) gets the identity row.
+  const std::int32_t coarse = static_cast<std::int32_t>(coarse_size());
+  double diagonal_sum = 0;
+  int filled = 0;
+  const int centre = reach_ * (2 * reach_ + 1) + reach_;
+  for (std::int32_t a = 0; a < coarse; ++a)
+    if (stencil_[static_cast<std::size_t>(a) * slots_ + centre] > 0) {
+      diagonal_sum += stencil_[static_cast<std::size_t>(a) * slots_ + centre];
+      ++filled;
+    }
+  const double shift = filled > 0 ? 1e-8 * diagonal_sum / filled : 0.0;
+  Factor& f = *factor_;
+  f.triplets.clear();
+  for (std::int32_t a = 0; a < coarse; ++a) {
+    const int column = a % columns_, row = a / columns_;
+    const double own = stencil_[static_cast<std::size_t>(a) * slots_ + centre];
+    for (int dy = -reach_; dy <= reach_; ++dy) {
+      if (row + dy < 0 || row + dy >= rows_)
+        continue;
+      for (int dx = -reach_; dx <= reach_; ++dx) {
+        const std::int32_t b = (row + dy) * columns_ + (column + dx + columns_) % columns_;
+        if (b < a)
+          continue; // the lower triangle is the upper's transpose
+        const double value =
+            b == a ? (own > 0 ? own + shift : 1.0)
+                   : 0.5 * (stencil_[static_cast<std::size_t>(a) * slots_ + slot(a, b)] +
+                            stencil_[static_cast<std::size_t>(b) * slots_ + slot(b, a)]);
+        f.triplets.emplace_back(b, a, value);
+      }
+    }
+  }
+  f.matrix.resize(coarse, coarse);
+  f.matrix.setFromTriplets(f.triplets.begin(), f.triplets.end());
+  if (!f.analysed) {
+    f.ldlt.analyzePattern(f.matrix);
+    f.analysed = true;
+  }
+  f.ldlt.factorize(f.matrix);
+  if (f.ldlt.info() != Eigen::Success)
+    throw std::runtime_error("CoarseCorrection: the coarse matrix did not factor");
+}
+
+void CoarseCorrection::add_correction(const double* r, double* z, int components) const {
+  const Factor& f = *factor_;
+  const Eigen::Index coarse = static_cast<Eigen::Index>(coarse_size());
+  f.rhs.setZero(coarse, components);
+  const std::size_t unknowns = aggregate_.size();
+  for (std::size_t k = 0; k < unknowns; ++k)
+    if (aggregate_[k] >= 0)
+      for (int c = 0; c < components; ++c)
+        f.rhs(aggregate_[k], c) += r[k * components + c];
+  f.solution = f.ldlt.solve(f.rhs);
+  for (std::size_t k = 0; k < unknowns; ++k)
+    if (aggregate_[k] >= 0)
+      for (int c = 0; c < components; ++c)
+        z[k * components + c] += f.solution(aggregate_[k], c);
+}
+
+} // namespace magchain::sph

@@ -1,0 +1,167 @@
+// ./magchain verify time-to-solution [--quick]: speed against error of the time integrations
+// for the Table 1 chain (cases/table1_chain8.prm, Mn = 0.16, FE magnetics) at a/dp = 6, 9,
+// 12.5 and 18.75: wall seconds per unit strain, steps per strain, the magnetic field's share
+// of the wall time and, to the steady state, sigma* against Kang et al.'s 2.704.
+// --quick stops every run at a fixed strain (0.1; the explicit step 0.01 from a/dp = 12.5)
+// and compares only the cost per strain. The full study runs each case to its steady state
+// (hours at a/dp = 18.75), one after the other on all cores, and a stopped case continues
+// from its checkpoint when the study is rerun. --only CASE,... (labels such as
+// projection-two-level_a18.75) runs some cases and keeps the table's other rows.
+#include "src/input/scene.h"
+#include "src/run/simulation.h"
+#include "verification/case_checkpoint.h"
+#include "verification/case_runner.h"
+#include "verification/results_table.h"
+#include "verification/study.h"
+
+#include <iostream>
+#include <optional>
+
+namespace magchain::verification {
+namespace {
+
+struct Integration {
+  std::string name;                   // the table's variant column
+  std::vector<std::string> overrides; // its settings on top of the scene's
+};
+
+// The time integrations: the scene's settings that make each (docs/method.md).
+const std::vector<Integration>& integrations() {
+  static const std::vector<Integration> list = {
+      {"explicit", {"SPH/viscous step=explicit"}},
+      {"implicit", {"SPH/viscous step=implicit"}},
+      {"crank-nicolson",
+       {"SPH/viscous step=crank-nicolson", "SPH/body coupling=monolithic",
+        "SPH/transport shift time=explicit"}},
+      {"projection",
+       {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
+        "Contact/implicit=true"}},
+      {"projection-two-level",
+       {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
+        "Contact/implicit=true", "SPH/implicit viscous preconditioner=two-level",
+        "SPH/pressure preconditioner=two-level"}}};
+  return list;
+}
+
+struct TimeCase {
+  Integration integration;
+  double a_over_dp;
+  std::string label() const { return integration.name + "_a" + ResultsTable::number(a_over_dp); }
+};
+
+constexpr double kang_sigma_star = 2.704; // Mn = 0.16 (Kang, Hulsen & den Toonder 2012)
+
+// --quick: the strain each run stops at (the explicit step's dt ~ dp^2 makes a/dp >= 12.5
+// cost minutes per 0.01 of strain).
+double quick_strain(const TimeCase& c) {
+  return c.integration.name == "explicit" && c.a_over_dp >= 12.5 ? 0.01 : 0.1;
+}
+
+std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, double strain,
+                                    bool quick) {
+  const bool steady = !quick && r.completed;
+  const double sigma = r.steady.sigma_star;
+  const double wall_per_strain = strain > 0 ? r.wall_time_s / strain : 0.0;
+  return {c.integration.name,
+          ResultsTable::number(c.a_over_dp),
+          std::to_string(r.particles),
+          ResultsTable::number(r.time_step, 4),
+          ResultsTable::number(strain > 0 ? r.steps / strain : 0.0, 5),
+          ResultsTable::number(wall_per_strain, 4),
+          steady ? ResultsTable::number(sigma, 5) : "",
+          steady ? ResultsTable::number(100 * (sigma / kang_sigma_star - 1), 3) : "",
+          ResultsTable::number(r.wall_time_s > 0 ? r.magnetic_time_s / r.wall_time_s : 0.0, 3),
+          ResultsTable::number(strain, 4),
+          std::to_string(r.steps),
+          ResultsTable::number(r.wall_time_s, 4),
+          r.completed ? (quick ? "window" : (r.steady.settled ? "steady" : "not steady"))
+                      : "stopped: " + r.failure,
+          quick ? "1" : "0"};
+}
+
+int run_time_to_solution(const StudyOptions& options) {
+  std::vector<TimeCase> cases;
+  for (double r : {6.0, 9.0, 12.5, 18.75})
+    for (const Integration& integration : integrations()) {
+      // to the steady state, the explicit step stops at a/dp = 9 (a/dp = 18.75: about 5e5
+      // steps per strain)
+      if (!options.quick && integration.name == "explicit" && r > 9)
+        continue;
+      cases.push_back({integration, r});
+    }
+  cases = select_cases(cases, options);
+  ResultsTable table("time-to-solution",
+                     {"variant", "a_over_dp", "particles", "dt", "steps_per_strain",
+                      "wall_s_per_strain", "sigma_star", "error_percent", "magnetic_share",
+                      "strain", "steps", "wall_time_s", "status", "quick"});
+  table.keep_other_cases({"variant", "a_over_dp"});
+  std::vector<std::vector<std::string>> rows(cases.size());
+  int failures = 0;
+  const std::string command =
+      std::string("./magchain verify time-to-solution") + (options.quick ? " --quick" : "");
+  const std::string notes =
+      "cases/table1_chain8.prm (N = 8, chi = 1, Mn = 0.16, FE magnetics) from the linear-shear "
+      "start. Variants: explicit, the explicit viscous step (dt <= 0.0625 h^2/nu); implicit, "
+      "backward Euler (sph/implicit_viscosity.h, dt from the acoustic CFL and the contact "
+      "limit); crank-nicolson, theta = 1/2 with the cylinders solved with the fluid "
+      "(SPH/body coupling = monolithic) and the explicit step's transport shift; projection, "
+      "the incompressible step (sph/projection_step.h) with the monolithic bodies and the "
+      "implicit contact, dt = 0.25 h/U, Jacobi-preconditioned solves; projection-two-level, the "
+      "same with the coarse correction of sph/coarse_correction.h in both solves. Runs one "
+      "after the other on 2 threads, on one machine. wall_s_per_strain: the run's wall time "
+      "(set-up included) over the strain simulated. magnetic_share: the FE solves' share of "
+      "the wall time. Quick rows (quick = 1) stop at gdot t = 0.1 (explicit from a/dp = 12.5: "
+      "0.01) and compare only the cost; full rows run to the steady state (three successive "
+      "0.5-strain windows within 2e-3, up to gdot t = 8): sigma* and its error against Kang "
+      "et al.'s 2.704.";
+  auto write = [&] {
+    ResultsTable partial = table;
+    for (const auto& row : rows)
+      if (!row.empty())
+        partial.add_row(row);
+    partial.write(options.results_directory, "Time to solution: the Table 1 chain", command, notes);
+  };
+  run_cases_in_parallel(
+      cases.size(),
+      [&](std::size_t k, std::mutex& mutex) {
+        const TimeCase& c = cases[k];
+        const std::string directory =
+            "build/verification/time-to-solution/" + c.label() + (options.quick ? "_quick" : "");
+        std::vector<std::string> overrides = c.integration.overrides;
+        overrides.push_back("SPH/particles per radius=" + ResultsTable::number(c.a_over_dp));
+        overrides.push_back("Output/directory=" + directory);
+        if (options.quick)
+          overrides.push_back("Time/end strain=" + ResultsTable::number(quick_strain(c)));
+        const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
+        RunOptions run_options;
+        run_options.print = true;
+        const std::optional<Checkpoint> checkpoint =
+            checkpoint_to_continue(directory, scene, "time-to-solution", c.label());
+        if (checkpoint)
+          run_options.resume = &*checkpoint;
+        const RunResult result = simulate(scene, run_options);
+        const double strain = result.steps * result.time_step * scene.flow.shear_rate_amplitude;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!result.completed) {
+          ++failures;
+          std::cerr << "time-to-solution: " << c.label() << " stopped: " << result.failure << "\n";
+        }
+        rows[k] = result_row(c, result, strain, options.quick);
+        std::cerr << "time-to-solution: " << c.label() << ": " << rows[k][5] << " wall s per strain"
+                  << (options.quick ? "" : ", sigma* " + rows[k][6]) << "\n";
+        write();
+      },
+      /*workers=*/1, // one run at a time on all cores (timings; gmsh and Trilinos are not
+                     // re-entrant)
+      [&](std::size_t k) { return cases[k].label(); });
+  std::cerr << "wrote " << options.results_directory << "/time-to-solution.{csv,md}\n";
+  return failures == 0 ? 0 : 1;
+}
+
+const StudyRegistration
+    registration("time-to-solution",
+                 "Table 1 chain: wall time per strain and sigma* error of each time integration",
+                 run_time_to_solution, /*selectable_cases=*/true);
+
+} // namespace
+} // namespace magchain::verification
