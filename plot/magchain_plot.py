@@ -27,6 +27,9 @@
         sigma* against a/dp per variant, one panel per Mn, Kang et al.'s value and +-1 %
   ./magchain plot newtonian [verification/results/newtonian.csv] [--output FILE.png]
         |G*| and Psi errors against Appendix A vs H/dp, one line per Re and viscous step
+  ./magchain plot time-to-solution [verification/results/time-to-solution.csv] [-o FILE.png]
+        wall seconds per unit strain against a/dp per time integration (quick rows), and
+        |sigma* error| against them (rows run to the steady state)
   ./magchain plot fields FIELDS_DIR [--output FILE.png]
         FE field lines over |H|/H0 and the SPH-FE difference |dH|/H0, from the
         fields_grid.csv that `magchain fields` writes
@@ -672,6 +675,52 @@ def plot_table1(args):
     save(fig, args.output or "table1.png", rect=(0, 0.9 / (3.6 * len(solvers) + 0.9), 1, 1))
 
 
+TIME_COLUMNS = ["variant", "a_over_dp", "wall_s_per_strain", "error_percent", "quick"]
+
+
+def plot_time_to_solution(args):
+    path = args.inputs[0] if args.inputs else "verification/results/time-to-solution.csv"
+    rows = read_table(path, TIME_COLUMNS, "./magchain verify time-to-solution --quick")
+    variants = list(dict.fromkeys(r["variant"] for r in rows))
+    colours = {v: f"C{i % 10}" for i, v in enumerate(variants)}
+    fig, (cost, error) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for variant in variants:
+        for quick, style in (("1", "o-"), ("0", "s--")):
+            pts = sorted((number(r["a_over_dp"]), number(r["wall_s_per_strain"])) for r in rows
+                         if r["variant"] == variant and r["quick"] == quick)
+            if pts:
+                cost.plot([p[0] for p in pts], [p[1] for p in pts], style, color=colours[variant],
+                          ms=5, label=variant + (" (to steady state)" if quick == "0" else ""))
+        pts = [(number(r["wall_s_per_strain"]), abs(number(r["error_percent"])),
+                number(r["a_over_dp"])) for r in rows
+               if r["variant"] == variant and r["quick"] == "0" and r["error_percent"] != ""]
+        for wall, err, resolution in pts:
+            error.plot(wall, err, "o", color=colours[variant], ms=6)
+            error.annotate(f"{resolution:g}", (wall, err), textcoords="offset points",
+                           xytext=(4, 3), fontsize=7)
+        if pts:
+            error.plot([], [], "o", color=colours[variant], label=variant)
+    cost.set_xscale("log")
+    cost.set_yscale("log")
+    cost.set_xticks([6, 9, 12.5, 18.75])
+    cost.set_xticklabels(["6", "9", "12.5", "18.75"])
+    cost.minorticks_off()
+    cost.set_xlabel(r"resolution $a/d_p$ [-]")
+    cost.set_ylabel("wall seconds per unit strain (2 cores)")
+    cost.set_title("Cost (quick: gdot t = 0.1 from the start)", fontsize=10)
+    cost.grid(alpha=0.3)
+    cost.legend(fontsize=7)
+    error.axhline(1.0, color="0.5", lw=1, ls=":", label="1 %")
+    error.set_xscale("log")
+    error.set_ylim(bottom=0)
+    error.set_xlabel("wall seconds per unit strain (2 cores)")
+    error.set_ylabel(r"$|\sigma^*/2.704 - 1|$ [%]")
+    error.set_title("Error against cost, to the steady state (labels: a/dp)", fontsize=10)
+    error.grid(alpha=0.3)
+    error.legend(fontsize=7)
+    save(fig, args.output or "time-to-solution.png")
+
+
 def plot_newtonian(args):
     path = args.inputs[0] if args.inputs else "verification/results/newtonian.csv"
     needed = ["re", "H_over_dp", "viscous_step", "G_rel_error", "psi_error_deg"]
@@ -792,7 +841,7 @@ def main(argv):
     parser.add_argument("kind", choices=["lissajous", "history", "chain", "modulus", "moduli",
                                          "phases", "forces", "error-chi", "speed-error",
                                          "geometry", "table1", "newtonian", "fields",
-                                         "sweep-forces"])
+                                         "sweep-forces", "time-to-solution"])
     parser.add_argument("inputs", nargs="*", help="run directories or a CSV table")
     parser.add_argument("--output", "-o", help="PNG file to write (default KIND.png)")
     parser.add_argument("--x", default="mason", help="x column for modulus, moduli, sweep-forces")
@@ -805,7 +854,7 @@ def main(argv):
     parser.add_argument("--full-only", action="store_true", help="forces: skip quick rows")
     args = parser.parse_args(argv)
     if args.kind not in ("forces", "error-chi", "speed-error", "table1",
-                         "newtonian") and not args.inputs:
+                         "newtonian", "time-to-solution") and not args.inputs:
         parser.error(f"{args.kind} needs at least one input")
     if args.kind in ("modulus", "moduli", "phases"):
         if not os.path.exists(args.inputs[0]):
@@ -819,7 +868,8 @@ def main(argv):
      "forces": plot_forces, "error-chi": plot_error_chi,
      "speed-error": plot_speed_error, "geometry": plot_geometry, "table1": plot_table1,
      "newtonian": plot_newtonian, "fields": plot_fields,
-     "sweep-forces": plot_sweep_forces}[args.kind](args)
+     "sweep-forces": plot_sweep_forces,
+     "time-to-solution": plot_time_to_solution}[args.kind](args)
 
 
 if __name__ == "__main__":

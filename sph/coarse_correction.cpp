@@ -43,6 +43,18 @@ void CoarseCorrection::set_grid(double length, double y_min, double y_max, doubl
   factor_->analysed = false;
 }
 
+void CoarseCorrection::set_grid(const ParticleArrays& p, double length, double spacings,
+                                double range) {
+  double y_min = 1e300, y_max = -1e300, spacing = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    y_min = std::min(y_min, p.y[i]);
+    y_max = std::max(y_max, p.y[i]);
+    if (p.is_fluid(i))
+      spacing = std::sqrt(p.current_volume[i]);
+  }
+  set_grid(length, y_min, y_max, spacings * spacing, range);
+}
+
 void CoarseCorrection::assign(std::size_t k, double x, double y) {
   int column = static_cast<int>(std::floor(x / cell_x_)) % columns_;
   if (column < 0)

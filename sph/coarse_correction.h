@@ -4,10 +4,10 @@
 //   z = D^-1 r + P A_c^-1 P^T r,   A_c = sym(P^T A P),
 // P piecewise constant on the aggregates (Nicolaides 1987, SIAM J. Numer. Anal. 24; the
 // additive two-level Schwarz method of Toselli & Widlund 2005, ch. 3). The aggregates are the
-// cells of a fixed grid over the periodic channel, of side about `aggregate size` particle
-// spacings: an unknown belongs to the cell that holds its particle. Jacobi removes the
-// residual's rough part; the long-wavelength part, which Jacobi reduces by (h/lambda)^2 per
-// iteration and which fixes the iteration count of a diffusion system with dt nu / h^2 >> 1
+// cells of a fixed grid over the periodic channel, about 4 particle spacings wide (the
+// callers' aggregate_spacings_): an unknown belongs to the cell that holds its particle. Jacobi
+// removes the residual's rough part; the long-wavelength part, which Jacobi reduces by (h/lambda)^2
+// per iteration and which fixes the iteration count of a diffusion system with dt nu / h^2 >> 1
 // (viscous) or of a Poisson equation (pressure), is solved on the coarse grid. Since the grid
 // is fixed, A_c has the same pattern at every step: its sparse Cholesky factor (Eigen's
 // SimplicialLDLT) is analysed once and refactored per step. A_c is the symmetric part of the
@@ -15,6 +15,8 @@
 // mean diagonal, so that a singular operator (the incompressible pressure: constants) still
 // factors; the callers keep their iterates mean-free where that matters.
 #pragma once
+
+#include "particle_system.h"
 
 #include <omp.h>
 
@@ -35,6 +37,10 @@ public:
   /// The grid: x in [0, length) periodic, y in [y_min, y_max], cells of side about `side`;
   /// `range`: the largest distance between the particles of two unknowns that A couples.
   void set_grid(double length, double y_min, double y_max, double side, double range);
+  /// The same over the channel that the particles fill (every particle: the walls bound it
+  /// and do not move in y, so a resumed run gets the same grid), cells of `spacings` particle
+  /// spacings (the fluid's).
+  void set_grid(const ParticleArrays& p, double length, double spacings, double range);
   bool has_grid() const { return columns_ > 0; }
   /// Unknown k's aggregate is the cell of (x, y); an unassigned unknown is left out of P.
   void resize(std::size_t unknowns) { aggregate_.assign(unknowns, -1); }

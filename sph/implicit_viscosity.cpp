@@ -371,16 +371,8 @@ unsigned int ImplicitViscousStep::solve(const ParticleArrays& p, const std::vect
 // aside: Jacobi alone).
 void ImplicitViscousStep::setup_coarse_correction(const ParticleArrays& p) {
   const std::size_t n = p.size();
-  if (!coarse_.has_grid()) {
-    double y_min = 1e300, y_max = -1e300, spacing = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (p.is_fluid(i)) {
-        y_min = std::min(y_min, p.y[i]);
-        y_max = std::max(y_max, p.y[i]);
-        spacing = std::sqrt(p.current_volume[i]);
-      }
-    coarse_.set_grid(length_, y_min, y_max, aggregate_spacings_ * spacing, support_);
-  }
+  if (!coarse_.has_grid())
+    coarse_.set_grid(p, length_, aggregate_spacings_, support_);
   coarse_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     if (p.is_fluid(i))

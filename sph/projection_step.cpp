@@ -594,16 +594,8 @@ void PressureProjection::set_body_mobility(const ImplicitBodySystem& bodies, dou
 void PressureProjection::setup_coarse_correction(const ParticleArrays& p) {
   Linear& l = *linear_;
   const std::size_t n = p.size();
-  if (!l.coarse.has_grid()) {
-    double y_min = 1e300, y_max = -1e300, spacing = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (p.is_fluid(i)) {
-        y_min = std::min(y_min, p.y[i]);
-        y_max = std::max(y_max, p.y[i]);
-        spacing = std::sqrt(p.current_volume[i]);
-      }
-    l.coarse.set_grid(length_, y_min, y_max, aggregate_spacings_ * spacing, support_);
-  }
+  if (!l.coarse.has_grid())
+    l.coarse.set_grid(p, length_, aggregate_spacings_, support_);
   l.coarse.resize(l.size());
   for (std::size_t i = 0; i < n; ++i)
     if (fluid_index_[i] >= 0)
@@ -717,7 +709,7 @@ ProjectionSummary PressureProjection::project(ParticleArrays& p, double kick, do
   summary.max_acceleration = std::sqrt(add_gradient(p, increment_, motions, loads));
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t i = 0; i < n; ++i) {
-    pressure_[i] += increment_[i];
+    pressure_[i] = incremental_ ? pressure_[i] + increment_[i] : increment_[i];
     if (p.is_fluid(i))
       p.pressure[i] = pressure_[i];
   }

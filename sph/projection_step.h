@@ -78,6 +78,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace magchain::sph {
@@ -117,12 +118,22 @@ public:
                             unsigned int max_iterations);
   /// p^n of every particle (boundary particles: 0), in the particles' current order.
   const std::vector<double>& pressure() const { return pressure_; }
+  /// The last dp (the next solve's first guess), in the same order.
+  const std::vector<double>& increment() const { return increment_; }
+  /// Restores p^n and dp (checkpoints), in the particles' current order.
+  void restore(std::vector<double> pressure, std::vector<double> increment) {
+    pressure_ = std::move(pressure);
+    increment_ = std::move(increment);
+  }
   void set_preconditioner(PressurePreconditioner preconditioner) {
     preconditioner_ = preconditioner;
   }
   /// Side of the two-level preconditioner's aggregates, in particle spacings.
   void set_aggregate_spacings(double spacings) { aggregate_spacings_ = spacings; }
   void set_density_relaxation(double alpha) { density_relaxation_ = alpha; }
+  /// Incremental (p^n in the predictor, dp solved) or not (no pressure in the predictor, the
+  /// whole p^{n+1} solved: first order in time, no feedback of p^n's spurious modes).
+  void set_incremental(bool incremental) { incremental_ = incremental; }
   /// c of the implicit equation of state (0: incompressible).
   void set_compressibility_speed(double c) { compressibility_speed_ = c; }
 
@@ -157,6 +168,7 @@ private:
   std::vector<double> number_density_;            // sum_j V_j W_ij, boundary included
   double lattice_density_ = 0;                    // its value on the initial square lattice
   double density_relaxation_ = 0;                 // alpha (see the top of this file)
+  bool incremental_ = true;
   double compressibility_speed_ = 0;              // c of V_i dp_i / (c^2 k^2)
   std::vector<double> row_diagonal_;              // the Laplacian's diagonal per unknown
   std::vector<double> pressure_, increment_;      // p^n, the last dp (warm start)

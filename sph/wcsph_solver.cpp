@@ -130,7 +130,9 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
     projection_.set_density_relaxation(fluid_.projection_density_relaxation);
     projection_.set_compressibility_speed(fluid_.speed_of_sound);
     projection_.assemble(p, cells_, kernel, viscous.corrected);
-    projection_.add_old_pressure_gradient(p, motions, loads_);
+    projection_.set_incremental(fluid_.projection_incremental);
+    if (fluid_.projection_incremental)
+      projection_.add_old_pressure_gradient(p, motions, loads_);
   }
   if (implicit && rates_.finite) {
     const double kick = first_step_ ? 0.5 * planned_dt_ : planned_dt_;

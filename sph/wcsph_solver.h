@@ -43,6 +43,7 @@ struct FluidModel {
   bool projection = false;
   double projection_tolerance = 1e-6;          // conjugate-gradient relative residual
   double projection_density_relaxation = 0.05; // alpha of the density-invariance term
+  bool projection_incremental = true;          // p^n in the predictor (else p solved whole)
   PressurePreconditioner projection_preconditioner = PressurePreconditioner::jacobi;
 };
 
@@ -104,6 +105,11 @@ public:
   void restore_integrator(bool first_step, double last_dt) {
     first_step_ = first_step;
     last_dt_ = last_dt;
+  }
+  /// The projection's p^n and last dp (empty without the projection step), for checkpoints.
+  const PressureProjection& projection() const { return projection_; }
+  void restore_projection(std::vector<double> pressure, std::vector<double> increment) {
+    projection_.restore(std::move(pressure), std::move(increment));
   }
 
 private:

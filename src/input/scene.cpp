@@ -461,6 +461,10 @@ void declare_sph(ParameterHandler& prm) {
       "sound. Needs viscous step = implicit or crank-nicolson. The transport "
       "velocity's shift time tau is then the weakly compressible run's dt, capped for the "
       "stability of the shift (src/run/channel_flow.cpp)");
+  prm.declare_entry("pressure projection", "incremental", Selection("incremental|non-incremental"),
+                    "incremental: the last step's pressure in the predictor, its increment "
+                    "solved (Cummins & Rudman 1999); non-incremental: no pressure in the "
+                    "predictor, the whole pressure solved each step (first order in time)");
   prm.declare_entry("pressure tolerance", "1e-6", Anything(),
                     "Relative residual |r|/|b| at which the projection's pressure solve stops");
   prm.declare_entry("pressure preconditioner", "jacobi",
@@ -514,6 +518,7 @@ void parse_sph(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   scene.sph.projection_tolerance =
       quantity(prm, "SPH", "pressure tolerance", Dimension::dimensionless);
   scene.sph.projection_preconditioner = prm.get("pressure preconditioner");
+  scene.sph.projection_incremental = prm.get("pressure projection") == "incremental";
   scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
 }
 

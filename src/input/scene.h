@@ -116,6 +116,7 @@ struct SPHSettings {
   bool projection = false;                  // SPH/pressure step = projection (projection_step.h)
   double projection_tolerance = 1e-6;       // its conjugate gradients: |r| <= tolerance |b|
   std::string projection_preconditioner = "jacobi"; // jacobi|incomplete cholesky|two-level
+  bool projection_incremental = true;               // SPH/pressure projection
   int threads = 0;                                  // 0 = all cores
   /// SPH/viscous step as written in the case file: explicit | implicit | crank-nicolson
   std::string viscous_step() const {

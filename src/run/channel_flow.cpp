@@ -86,15 +86,9 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   fluid.background_pressure = scene.sph.background_pressure * scene.fluid.density *
                               flow.speed_of_sound * flow.speed_of_sound;
   // Transport pressure p_t = factor x rho c_flow^2, c_flow the speed of sound of the flow
-  // alone (Morris' conditions without the cylinders' magnetic loads). Those loads raise c
-  // (if SPH/magnetic loads in speed of sound is on; Mn = 0.016: 1.31 m/s against 0.40
-  // from the flow) but not the flow's deformation,
-  // which is what disorders the particles; and with dt set by the viscous limit the
-  // shift dv~ = dt/2 b grows like p_t, so p_t = rho c^2 would shift the particles ten
-  // times harder at Mn = 0.016 than at Mn = 0.16 for the same flow. Measured on Table 1,
-  // a/dp = 6, Mn = 0.016 (README "Particle transport"): sigma* 4.57 and still rising at
-  // gdot t = 3 with p_t = rho c^2, 4.30 with p_t = rho c_flow^2 (verify table1 --quick),
-  // and within 0.1 % of that with 0.3 rho c_flow^2 (verify table1-sensitivity).
+  // alone (Morris' conditions without the cylinders' magnetic loads): those loads raise c
+  // but not the flow's deformation, which is what disorders the particles, and the shift
+  // dv~ = tau/2 b grows like p_t (docs/method.md, "Particle transport").
   flow.transport_speed_of_sound = speed_of_sound_for(scene, 0.0);
   if (scene.sph.transport_velocity)
     fluid.transport_pressure = scene.sph.transport_pressure * scene.fluid.density *
@@ -106,6 +100,7 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   fluid.implicit_viscous_two_level = scene.sph.implicit_viscous_two_level;
   fluid.projection = scene.sph.projection;
   fluid.projection_tolerance = scene.sph.projection_tolerance;
+  fluid.projection_incremental = scene.sph.projection_incremental;
   fluid.projection_preconditioner = scene.sph.projection_preconditioner == "incomplete cholesky"
                                         ? sph::PressurePreconditioner::incomplete_cholesky
                                     : scene.sph.projection_preconditioner == "two-level"

@@ -14,7 +14,7 @@ namespace magchain {
 
 namespace {
 
-constexpr int format_version = 7;
+constexpr int format_version = 8;
 
 // HDF5 type of one element of T: the native numeric types by name, anything else (structs,
 // bool) as its bytes.
@@ -137,7 +137,8 @@ private:
   X(x)                                                                                             \
   X(y)                                                                                             \
   X(vx)                                                                                            \
-  X(vy) X(rho) X(mass) X(volume) X(inverse_viscous_moment) X(density) X(velocity_x) X(velocity_y)  \
+  X(vy)                                                                                            \
+  X(rho) X(mass) X(volume) X(inverse_viscous_moment) X(density) X(velocity_x) X(velocity_y)        \
       X(pressure) X(viscous_vx) X(viscous_vy) X(ax) X(ay) X(drho_dt)                               \
           X(inverse_viscous_moment_next) X(current_volume) X(force_x) X(force_y) X(continuity_sum) \
               X(moment_sum) X(lever_torque) X(shift_vx) X(shift_vy) X(transport_ax)                \
@@ -174,6 +175,8 @@ template <typename Archive, typename C> void contents(Archive& a, C& c) {
   particle_arrays(a, c.particles);
   a.value("solver/first_step", c.solver_first_step);
   a.value("solver/last_dt", c.solver_last_dt);
+  a.vector("solver/projection_pressure", c.projection_pressure);
+  a.vector("solver/projection_increment", c.projection_increment);
   a.vector("cylinders/state", c.cylinders);
   a.value("cylinders/started", c.cylinders_started);
   a.value("cylinders/last_dt", c.cylinders_last_dt);

@@ -44,6 +44,7 @@ struct Checkpoint {
   sph::ParticleArrays particles;
   bool solver_first_step = true;
   double solver_last_dt = 0;
+  std::vector<double> projection_pressure, projection_increment; // p^n and dp (projection)
   std::vector<sph::RigidCylinder> cylinders;
   bool cylinders_started = false;
   double cylinders_last_dt = 0;

@@ -188,6 +188,7 @@ void CoupledRun::resume(const Checkpoint& checkpoint) {
   loop_ = checkpoint.loop;
   solver.particles() = checkpoint.particles;
   solver.restore_integrator(checkpoint.solver_first_step, checkpoint.solver_last_dt);
+  solver.restore_projection(checkpoint.projection_pressure, checkpoint.projection_increment);
   flow_.cylinders.cylinders() = checkpoint.cylinders;
   flow_.cylinders.set_started(checkpoint.cylinders_started);
   flow_.cylinders.set_last_time_step(checkpoint.cylinders_last_dt);
@@ -426,6 +427,8 @@ void CoupledRun::write_state(long next_step) {
   c.particles = solver.particles();
   c.solver_first_step = solver.first_step();
   c.solver_last_dt = solver.last_time_step();
+  c.projection_pressure = solver.projection().pressure();
+  c.projection_increment = solver.projection().increment();
   c.cylinders = flow_.cylinders.cylinders();
   c.cylinders_started = flow_.cylinders.started();
   c.cylinders_last_dt = flow_.cylinders.last_time_step();

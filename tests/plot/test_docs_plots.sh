@@ -1,6 +1,6 @@
 #!/bin/sh
 # ctest plot.docs: the plot kinds of the documentation figures (geometry, table1, newtonian,
-# fields) draw a PNG from tiny inputs; bad input is one line, exit 2. The geometry figure's
+# time-to-solution, fields) draw a PNG from tiny inputs; bad input is one line, exit 2. The geometry figure's
 # cylinder centres (read from the .prm in Python) equal those of the C++ scene, printed by
 # `magchain forces`. Exit 77 (skipped) without Debian's matplotlib.
 script="$1"
@@ -85,6 +85,18 @@ CSV
 "$python" "$script" newtonian "$dir/newtonian.csv" -o "$dir/newtonian.png" || fail "newtonian exit $?"
 png_ok "$dir/newtonian.png"
 
+# time-to-solution: quick rows (cost) and full rows (error against cost), one failed run
+cat > "$dir/time.csv" <<'CSV'
+variant,a_over_dp,particles,dt,steps_per_strain,wall_s_per_strain,sigma_star,error_percent,magnetic_share,strain,steps,wall_time_s,widest_gap_over_a,status,quick
+implicit,6,7520,0.00016,7725,206,,,0.6,0.1,773,20.6,0.04,window,1
+implicit,18.75,66588,5.3e-05,23654,2134,,,0.09,0.1,2366,213,0.05,window,1
+projection-two-level,6,7520,0.0068,185,91,,,0.8,0.1,19,9.3,0.04,window,1
+implicit,6,7520,0.00016,7725,101,2.7353,1.16,0.2,4.1,31711,415,0.05,steady,0
+projection-two-level,18.75,66588,0.0022,577,400,,,0.1,3.8,2187,1500,0.3,stopped: unstable,0
+CSV
+"$python" "$script" time-to-solution "$dir/time.csv" -o "$dir/time.png" || fail "time-to-solution exit $?"
+png_ok "$dir/time.png"
+
 # fields: a 6 x 6 grid with one cylinder region
 mkdir "$dir/fields"
 "$python" -c "
@@ -100,7 +112,7 @@ png_ok "$dir/fields.png"
 
 # bad input: one line on stderr, exit 2, no PNG
 for args in "geometry $dir/none.prm" "table1 $dir/none.csv" "newtonian $dir/none.csv" \
-            "fields $dir/none"; do
+            "fields $dir/none" "time-to-solution $dir/none.csv"; do
   "$python" $script $args -o "$dir/x.png" 2> "$dir/err"
   [ $? -eq 2 ] || fail "$args: exit code not 2"
   [ "$(wc -l < "$dir/err")" -eq 1 ] || fail "$args: not one line: $(cat "$dir/err")"

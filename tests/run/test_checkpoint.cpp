@@ -223,6 +223,30 @@ TEST(Checkpoint, ResumedFERunEqualsTheUninterruptedOne) {
   std::filesystem::remove_all(root);
 }
 
+// The projection step carries its pressure p^n from step to step (incremental) and starts
+// each solve from the last dp: both are in the checkpoint, so a resumed run is the same run.
+// Two-level preconditioners: their coarse grids depend on the walls only.
+TEST(Checkpoint, ResumedProjectionRunEqualsTheUninterruptedOne) {
+  const auto root = std::filesystem::temp_directory_path() / "magchain_checkpoint_projection";
+  const InterruptedRun run = run_whole_and_interrupted(
+      root, {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
+             "SPH/body coupling=monolithic", "Contact/implicit=true",
+             "SPH/implicit viscous preconditioner=two-level",
+             "SPH/pressure preconditioner=two-level", "Time/end strain=1.5"});
+  const RunResult &reference = run.reference, &resumed = run.resumed;
+  ASSERT_TRUE(reference.completed) << reference.failure;
+  ASSERT_GT(reference.steps, 60);
+  EXPECT_EQ(run.checkpoint.loop.step, 40);
+  EXPECT_EQ(run.checkpoint.projection_pressure.size(), run.checkpoint.particles.size());
+  ASSERT_TRUE(resumed.completed) << resumed.failure;
+  ASSERT_EQ(resumed.sigma_bottom.size(), reference.sigma_bottom.size());
+  for (std::size_t k = 0; k < reference.sigma_bottom.size(); ++k)
+    EXPECT_EQ(resumed.sigma_bottom[k], reference.sigma_bottom[k]) << k;
+  for (int k = 0; k < 2; ++k)
+    EXPECT_EQ(resumed.cylinders[k].x, reference.cylinders[k].x);
+  std::filesystem::remove_all(root);
+}
+
 // A checkpoint with one byte flipped at a quarter, half or three quarters of its length is
 // refused (HDF5's checksums on every dataset and on the metadata), not resumed silently.
 TEST(Checkpoint, CorruptedByteIsRefused) {

@@ -17,8 +17,11 @@ import json, sys
 bench = json.load(open(sys.argv[1]))
 rows = []
 for b in bench["benchmarks"]:
-    rows.append(("magchain (threads=%d)" % int(b["threads"]), int(b["particles"]),
-                 b["particle_steps_per_s"]))
+    # fluid_step/VARIANT_70k_paper_resolution/THREADS/...: the explicit step has no prefix
+    variant = b["name"].split("/")[1].replace("70k_paper_resolution", "").rstrip("_")
+    variant = (variant or "explicit").replace("_", " ")
+    rows.append(("magchain, %s step (threads=%d)" % (variant, int(b["threads"])),
+                 int(b["particles"]), b["particle_steps_per_s"]))
 for line in sys.argv[2:]:
     code, particles, steps, wall, rate = line.split(",")
     rows.append((code, int(particles), float(rate)))

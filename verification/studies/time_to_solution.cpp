@@ -7,6 +7,7 @@
 // (hours at a/dp = 18.75), one after the other on all cores, and a stopped case continues
 // from its checkpoint when the study is rerun. --only CASE,... (labels such as
 // projection-two-level_a18.75) runs some cases and keeps the table's other rows.
+#include "sph/periodic.h"
 #include "src/input/scene.h"
 #include "src/run/simulation.h"
 #include "verification/case_checkpoint.h"
@@ -14,6 +15,8 @@
 #include "verification/results_table.h"
 #include "verification/study.h"
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -34,12 +37,16 @@ const std::vector<Integration>& integrations() {
        {"SPH/viscous step=crank-nicolson", "SPH/body coupling=monolithic",
         "SPH/transport shift time=explicit"}},
       {"projection",
-       {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
-        "Contact/implicit=true"}},
-      {"projection-two-level",
+       {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
+        "SPH/body coupling=monolithic", "Contact/implicit=true"}},
+      {"projection-backward-euler",
        {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
         "Contact/implicit=true", "SPH/implicit viscous preconditioner=two-level",
-        "SPH/pressure preconditioner=two-level"}}};
+        "SPH/pressure preconditioner=two-level"}},
+      {"projection-two-level",
+       {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
+        "SPH/body coupling=monolithic", "Contact/implicit=true",
+        "SPH/implicit viscous preconditioner=two-level", "SPH/pressure preconditioner=two-level"}}};
   return list;
 }
 
@@ -57,8 +64,33 @@ double quick_strain(const TimeCase& c) {
   return c.integration.name == "explicit" && c.a_over_dp >= 12.5 ? 0.01 : 0.1;
 }
 
+// The widest surface gap between neighbours along the chain at the end (cylinders ordered
+// by height, x periodic) over a: the contact range is a/18.75, so a value well above 0.053
+// says the chain came apart.
+double widest_chain_gap(const RunResult& r, double length) {
+  if (r.cylinders.size() < 2)
+    return 0.0;
+  std::vector<sph::RigidCylinder> chain = r.cylinders;
+  std::sort(chain.begin(), chain.end(), [](const auto& a, const auto& b) { return a.y < b.y; });
+  double widest = 0;
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    const double dx = sph::nearest_image(chain[k].x - chain[k - 1].x, length);
+    const double gap = std::hypot(dx, chain[k].y - chain[k - 1].y) - 2 * chain[k].radius;
+    widest = std::max(widest, gap / chain[k].radius);
+  }
+  return widest;
+}
+
+// A failure message as one table cell (no commas or line breaks).
+std::string as_cell(std::string text) {
+  for (char& ch : text)
+    if (ch == ',' || ch == '\n' || ch == '|')
+      ch = ';';
+  return text;
+}
+
 std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, double strain,
-                                    bool quick) {
+                                    double length, bool quick) {
   const bool steady = !quick && r.completed;
   const double sigma = r.steady.sigma_star;
   const double wall_per_strain = strain > 0 ? r.wall_time_s / strain : 0.0;
@@ -74,8 +106,9 @@ std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, doubl
           ResultsTable::number(strain, 4),
           std::to_string(r.steps),
           ResultsTable::number(r.wall_time_s, 4),
+          ResultsTable::number(widest_chain_gap(r, length), 3),
           r.completed ? (quick ? "window" : (r.steady.settled ? "steady" : "not steady"))
-                      : "stopped: " + r.failure,
+                      : "stopped: " + as_cell(r.failure),
           quick ? "1" : "0"};
 }
 
@@ -87,13 +120,17 @@ int run_time_to_solution(const StudyOptions& options) {
       // steps per strain)
       if (!options.quick && integration.name == "explicit" && r > 9)
         continue;
+      // backward Euler with the projection: its cost is Crank-Nicolson's; to the steady
+      // state at a/dp = 6 only, where it comes apart (docs/limitations.md)
+      if (integration.name == "projection-backward-euler" && (options.quick || r != 6))
+        continue;
       cases.push_back({integration, r});
     }
   cases = select_cases(cases, options);
   ResultsTable table("time-to-solution",
                      {"variant", "a_over_dp", "particles", "dt", "steps_per_strain",
                       "wall_s_per_strain", "sigma_star", "error_percent", "magnetic_share",
-                      "strain", "steps", "wall_time_s", "status", "quick"});
+                      "strain", "steps", "wall_time_s", "widest_gap_over_a", "status", "quick"});
   table.keep_other_cases({"variant", "a_over_dp"});
   std::vector<std::vector<std::string>> rows(cases.size());
   int failures = 0;
@@ -105,15 +142,19 @@ int run_time_to_solution(const StudyOptions& options) {
       "backward Euler (sph/implicit_viscosity.h, dt from the acoustic CFL and the contact "
       "limit); crank-nicolson, theta = 1/2 with the cylinders solved with the fluid "
       "(SPH/body coupling = monolithic) and the explicit step's transport shift; projection, "
-      "the incompressible step (sph/projection_step.h) with the monolithic bodies and the "
-      "implicit contact, dt = 0.25 h/U, Jacobi-preconditioned solves; projection-two-level, the "
+      "the incompressible step (sph/projection_step.h) with the Crank-Nicolson viscous step, "
+      "the monolithic bodies and the implicit contact, dt = 0.25 h/U, Jacobi-preconditioned "
+      "solves; projection-backward-euler: the same with backward Euler and the two-level "
+      "preconditioners (full study, a/dp = 6 only); projection-two-level, the "
       "same with the coarse correction of sph/coarse_correction.h in both solves. Runs one "
       "after the other on 2 threads, on one machine. wall_s_per_strain: the run's wall time "
       "(set-up included) over the strain simulated. magnetic_share: the FE solves' share of "
       "the wall time. Quick rows (quick = 1) stop at gdot t = 0.1 (explicit from a/dp = 12.5: "
       "0.01) and compare only the cost; full rows run to the steady state (three successive "
       "0.5-strain windows within 2e-3, up to gdot t = 8): sigma* and its error against Kang "
-      "et al.'s 2.704.";
+      "et al.'s 2.704. widest_gap_over_a: the widest surface gap between neighbours along the "
+      "chain at the end over a (the contact range is a/18.75 = 0.053): a larger value says the "
+      "chain came apart.";
   auto write = [&] {
     ResultsTable partial = table;
     for (const auto& row : rows)
@@ -146,7 +187,7 @@ int run_time_to_solution(const StudyOptions& options) {
           ++failures;
           std::cerr << "time-to-solution: " << c.label() << " stopped: " << result.failure << "\n";
         }
-        rows[k] = result_row(c, result, strain, options.quick);
+        rows[k] = result_row(c, result, strain, scene.domain.length, options.quick);
         std::cerr << "time-to-solution: " << c.label() << ": " << rows[k][5] << " wall s per strain"
                   << (options.quick ? "" : ", sigma* " + rows[k][6]) << "\n";
         write();
