@@ -100,7 +100,7 @@ namespace {
 
 constexpr double length = 0.02, height = 0.01, rest_density = 1000;
 
-// Couette flow from rest at 60 times the explicit viscous limit (dt nu / h^2 = 7.7), three
+// Couette flow from rest at 600 times the explicit viscous limit (dt nu / h^2 = 77), three
 // projection steps; returns the
 // velocities and pressures and the two solves' iterations per step.
 struct Outcome {
@@ -119,7 +119,7 @@ Outcome couette_start(bool two_level) {
   ParticleArrays particles = build_channel_particles(lattice, info);
   FluidModel fluid;
   fluid.rest_density = rest_density;
-  fluid.viscosity = 0.1;
+  fluid.viscosity = 1.0;
   fluid.implicit_viscosity = true;
   fluid.implicit_viscous_tolerance = 1e-12;
   fluid.implicit_viscous_two_level = two_level;
@@ -148,8 +148,12 @@ Outcome couette_start(bool two_level) {
     outcome.pressure_iterations += solver.last_projection().iterations / double(steps);
     EXPECT_TRUE(solver.advance(dt, displacements, motions).ok);
   }
+  // by particle identity: the cell sort may order two runs' particles differently
   const ParticleArrays& p = solver.particles();
+  std::vector<std::size_t> by_id(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)
+    by_id[static_cast<std::size_t>(p.id[i])] = i;
+  for (const std::size_t i : by_id)
     if (p.is_fluid(i)) {
       outcome.vx.push_back(p.vx[i]);
       outcome.vy.push_back(p.vy[i]);
@@ -163,8 +167,7 @@ Outcome couette_start(bool two_level) {
 TEST(CoarseCorrection, GivesTheSameStepsAsJacobiInFewerIterations) {
   // A preconditioner changes the path to the solution, not the solution: at tolerance 1e-12
   // both give the same velocities and pressures, and the coarse correction needs fewer
-  // iterations (80 x 40 fluid particles; about 0.6 and 0.4 of Jacobi's here, fewer at
-  // larger dt nu / h^2).
+  // iterations (80 x 40 fluid particles: about half of Jacobi's and 0.4 of them here).
   const Outcome jacobi = couette_start(false), two_level = couette_start(true);
   ASSERT_EQ(jacobi.vx.size(), two_level.vx.size());
   double speed = 0, pressure = 0, speed_difference = 0, pressure_difference = 0;
@@ -181,6 +184,6 @@ TEST(CoarseCorrection, GivesTheSameStepsAsJacobiInFewerIterations) {
             << two_level.pressure_iterations << "\n";
   EXPECT_LT(speed_difference, 1e-8 * speed);
   EXPECT_LT(pressure_difference, 1e-6 * pressure);
-  EXPECT_LT(two_level.viscous_iterations, 0.7 * jacobi.viscous_iterations);
+  EXPECT_LT(two_level.viscous_iterations, 0.6 * jacobi.viscous_iterations);
   EXPECT_LT(two_level.pressure_iterations, 0.6 * jacobi.pressure_iterations);
 }
