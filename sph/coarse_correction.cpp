@@ -14,7 +14,6 @@ struct CoarseCorrection::Factor {
   Eigen::SparseMatrix<double> matrix;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool analysed = false;
-  std::vector<Eigen::Triplet<double>> triplets;
   mutable Eigen::MatrixXd rhs, solution;
 };
 
@@ -76,32 +75,34 @@ void CoarseCorrection::factor() {
       ++filled;
     }
   const double shift = filled > 0 ? 1e-8 * diagonal_sum / filled : 0.0;
-  Factor& f = *factor_;
-  f.triplets.clear();
-  for (std::int32_t a = 0; a < coarse; ++a) {
-    const int column = a % columns_, row = a / columns_;
+  auto entry = [&](std::int32_t a, std::int32_t b) {
     const double own = stencil_[static_cast<std::size_t>(a) * slots_ + centre];
-    for (int dy = -reach_; dy <= reach_; ++dy) {
-      if (row + dy < 0 || row + dy >= rows_)
-        continue;
-      for (int dx = -reach_; dx <= reach_; ++dx) {
-        const std::int32_t b = (row + dy) * columns_ + (column + dx + columns_) % columns_;
-        if (b < a)
-          continue; // the lower triangle is the upper's transpose
-        const double value =
-            b == a ? (own > 0 ? own + shift : 1.0)
-                   : 0.5 * (stencil_[static_cast<std::size_t>(a) * slots_ + slot(a, b)] +
-                            stencil_[static_cast<std::size_t>(b) * slots_ + slot(b, a)]);
-        f.triplets.emplace_back(b, a, value);
-      }
-    }
-  }
-  f.matrix.resize(coarse, coarse);
-  f.matrix.setFromTriplets(f.triplets.begin(), f.triplets.end());
+    return b == a ? (own > 0 ? own + shift : 1.0)
+                  : 0.5 * (stencil_[static_cast<std::size_t>(a) * slots_ + slot(a, b)] +
+                           stencil_[static_cast<std::size_t>(b) * slots_ + slot(b, a)]);
+  };
+  Factor& f = *factor_;
   if (!f.analysed) {
+    // the pattern (lower triangle: the stencil's cells b >= a of each column a), once
+    std::vector<Eigen::Triplet<double>> pattern;
+    for (std::int32_t a = 0; a < coarse; ++a) {
+      const int column = a % columns_, row = a / columns_;
+      for (int dy = -reach_; dy <= reach_; ++dy)
+        for (int dx = -reach_; dx <= reach_ && row + dy >= 0 && row + dy < rows_; ++dx) {
+          const std::int32_t b = (row + dy) * columns_ + (column + dx + columns_) % columns_;
+          if (b >= a)
+            pattern.emplace_back(b, a, 1.0);
+        }
+    }
+    f.matrix.resize(coarse, coarse);
+    f.matrix.setFromTriplets(pattern.begin(), pattern.end());
     f.ldlt.analyzePattern(f.matrix);
     f.analysed = true;
   }
+  // the values in place: no allocation per step
+  for (std::int32_t a = 0; a < coarse; ++a)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(f.matrix, a); it; ++it)
+      it.valueRef() = entry(a, static_cast<std::int32_t>(it.row()));
   f.ldlt.factorize(f.matrix);
   if (f.ldlt.info() != Eigen::Success)
     throw std::runtime_error("CoarseCorrection: the coarse matrix did not factor");

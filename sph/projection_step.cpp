@@ -30,6 +30,9 @@ struct PressureProjection::Linear {
   std::vector<int> coupling_row, coupling_slot;
   // mobility: (M + k (R + D))^-1 over the free components (3 slots x 3 slots, row-major)
   std::vector<double> coupling_weight, mobility, body_sum, body_change;
+  Eigen::MatrixXd body_matrix, body_inverse; // M + k (R + D) and its inverse
+  Eigen::LDLT<Eigen::MatrixXd> body_ldlt;
+  std::vector<char> body_free;
   double coupling_scale = 0; // 2 rho0
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> cholesky;
   Eigen::VectorXd cholesky_in, cholesky_out;
@@ -566,8 +569,10 @@ void PressureProjection::setup_body_coupling(const ParticleArrays& p,
 void PressureProjection::set_body_mobility(const ImplicitBodySystem& bodies, double kick) {
   Linear& l = *linear_;
   const std::size_t unknowns = 3 * bodies.bodies.size();
-  Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(unknowns, unknowns);
-  std::vector<bool> free(unknowns, false);
+  Eigen::MatrixXd& matrix = l.body_matrix; // kept: no allocation per step
+  matrix.setZero(unknowns, unknowns);
+  std::vector<char>& free = l.body_free;
+  free.assign(unknowns, 0);
   for (std::size_t row = 0; row < unknowns; ++row) {
     const ImplicitBody& body = bodies.bodies[row / 3];
     free[row] = body.free[row % 3] && body.inertia[row % 3] > 0;
@@ -581,13 +586,14 @@ void PressureProjection::set_body_mobility(const ImplicitBodySystem& bodies, dou
     for (std::size_t c = 0; c < unknowns; ++c)
       if (!free[r] || !free[c])
         matrix(r, c) = r == c ? 1.0 : 0.0;
-  const Eigen::MatrixXd inverse =
-      matrix.ldlt().solve(Eigen::MatrixXd::Identity(unknowns, unknowns));
+  l.body_ldlt.compute(matrix);
+  l.body_inverse.setIdentity(unknowns, unknowns);
+  l.body_ldlt.solveInPlace(l.body_inverse);
   l.mobility.assign(unknowns * unknowns, 0.0);
   for (std::size_t r = 0; r < unknowns; ++r)
     for (std::size_t c = 0; c < unknowns; ++c)
       if (free[r] && free[c])
-        l.mobility[r * unknowns + c] = inverse(r, c);
+        l.mobility[r * unknowns + c] = l.body_inverse(r, c);
 }
 
 // The two-level preconditioner's aggregates (cells of the fluid's extent) and A_c = P^T A P.
