@@ -43,7 +43,6 @@ if [ "$tabulate_only" = 0 ]; then
     while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done
     eval "extra=(${settings[$label]})"
     mkdir -p "build/verification/table1-long/$label"
-    git rev-parse --short HEAD > "build/verification/table1-long/$label/commit"
     OMP_WAIT_POLICY=passive build/src/magchain run cases/table1_chain8.prm "${common[@]}" \
       "${extra[@]}" --set "Output/directory=build/verification/table1-long/$label" \
       > "build/verification/table1-long-$label.log" 2>&1 &
@@ -60,11 +59,6 @@ done
 import csv, io, os, statistics, subprocess, sys
 
 labels = sys.argv[1:]
-# the code each run was made with (written when the script started it)
-commits = set()
-for label in labels:
-    path = "build/verification/table1-long/%s/commit" % label
-    commits.add(open(path).read().strip() if os.path.exists(path) else "not recorded")
 windows, tilts = {}, {}
 for label in labels:
     out = subprocess.run(["build/src/magchain", "windows", "build/verification/table1-long/" + label,
@@ -111,8 +105,7 @@ with open("verification/results/table1-long.csv", "w") as f:
 ends = sorted(set().union(*[set(w) for w in windows.values()]))
 with open("verification/results/table1-long.md", "w") as f:
     f.write("# Table 1 chain at Mn = 0.16 past the steady-state criterion\n\n")
-    f.write("Produced by `verification/table1_long.sh` (runs with the code of commit %s).\n\n"
-            % ", ".join(sorted(commits)))
+    f.write("Produced by `verification/table1_long.sh`.\n\n")
     f.write("cases/table1_chain8.prm at a/dp = 6, FE magnetics, Mn = 0.16, explicit contact, "
             "run to gdot t = 8 with Rheology/steady tolerance = 1e-12 (the criterion never "
             "fires), one thread per run. Labels as in `verify table1 --quick`. criterion_*: "

@@ -127,7 +127,7 @@ int run_stokes_chain(const StudyOptions& options) {
       "sigma_star_torque_free <= sigma_star_fixed. sph rows: SPH's sigma* (steady mean, "
       "summary.json) for the same fixed non-rotating chain (cylinders held, no field), "
       "SPH/transport pressure = 1 (the default, times rho c^2), measured once with one thread "
-      "at commit 6a1ce12 and not rerun by this study (constants in "
+      "and not rerun by this study (constants in "
       "verification/studies/stokes_chain.cpp); relative_error_fixed against the finest FE "
       "row of N = 8. Commands:" +
       sph.str() +
