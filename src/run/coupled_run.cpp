@@ -127,7 +127,11 @@ void CoupledRun::print_header() const {
          << scene_.sph.transport_pressure
          << " rho c_flow^2, c_flow = " << flow_.transport_speed_of_sound << " m/s), shift time "
          << (shift_time > 0 ? shift_time : dt_)
-         << (shift_time > 0 ? " s (the explicit step)\n" : " s (the step)\n");
+         << (shift_time <= 0 ? " s (the step)\n"
+             : scene_.sph.transport_shift_explicit_step
+                 ? " s (the explicit step)\n"
+                 : " s (the weakly compressible step, at most "
+                   "0.25 rho h^2 / (p_t dt))\n");
   if (scene_.flow.body_force != 0)
     log_ << "  body force g = " << scene_.flow.body_force
          << " m/s^2 along x (Poiseuille centreline speed g H^2/(8 nu) = "

@@ -45,6 +45,7 @@ CylinderCoupling::CylinderCoupling(const Scene& scene, const RunOptions& options
   if (options.load_average_from >= 0) {
     result.hydrodynamic_mean.assign(count_, sph::CylinderForce{});
     result.hydrodynamic_mean_late.assign(count_, sph::CylinderForce{});
+    result.rotation_rate_mean.assign(count_, 0.0);
   }
 }
 
@@ -177,6 +178,7 @@ sph::StepProblem CylinderCoupling::body_loads(bool first_step_of_run, double t,
                                          traction_angular_velocity(k, motions))};
     if (averaging) {
       accumulate(result_.hydrodynamic_mean[k], l.hydrodynamic);
+      result_.rotation_rate_mean[k] += motions[first_body + k].angular_velocity;
       if (t >= late_from_)
         accumulate(result_.hydrodynamic_mean_late[k], l.hydrodynamic);
     }
@@ -290,6 +292,8 @@ void CylinderCoupling::finish_load_averages() {
     divide(m, result_.hydrodynamic_mean_steps);
   for (auto& m : result_.hydrodynamic_mean_late)
     divide(m, late_steps_);
+  for (double& omega : result_.rotation_rate_mean)
+    omega /= std::max(result_.hydrodynamic_mean_steps, 1L);
 }
 
 } // namespace magchain

@@ -57,6 +57,7 @@ struct RunResult {
   // + traction correction, as integrated) over the steps with t >= load_average_from, and over
   // the last half of that window (their difference shows whether the load has settled).
   std::vector<sph::CylinderForce> hydrodynamic_mean, hydrodynamic_mean_late;
+  std::vector<double> rotation_rate_mean; // per cylinder, the mean Omega of those steps [1/s]
   long hydrodynamic_mean_steps = 0;
   // Energy budget of the free cylinders over this run (not carried over a --resume): the
   // work sum_n dt (F^n . V^n + T^n Omega^n) of each load [J/m], and the kinetic energy at the

@@ -83,7 +83,9 @@ TEST(Suspension, HeldCentreStaysWhileTheCylinderTurnsFreely) {
   text.replace(text.find("0.005, 0.005"), 12, "0.005, 0.006");
   const Scene scene =
       read_scene_from_string(text + "subsection Particles\n  set hold centres = true\nend\n");
-  const RunResult r = simulate(scene, quiet());
+  RunOptions options = quiet();
+  options.load_average_from = 0; // the mean turning rate over the whole run
+  const RunResult r = simulate(scene, options);
   ASSERT_TRUE(r.completed) << r.failure;
   const auto& c = r.cylinders[0];
   EXPECT_EQ(c.x, 0.005);
@@ -92,6 +94,9 @@ TEST(Suspension, HeldCentreStaysWhileTheCylinderTurnsFreely) {
   const double rotation = -c.angle / (0.5 * 1.0 * 0.5);
   EXPECT_GT(rotation, 0.7);
   EXPECT_LT(rotation, 1.1);
+  // the angle is the time integral of the rate: the mean rate times the run's time
+  ASSERT_EQ(r.rotation_rate_mean.size(), 1u);
+  EXPECT_NEAR(r.rotation_rate_mean[0] * r.steps * r.time_step / c.angle, 1.0, 0.02);
 }
 
 TEST(Suspension, ZeroFieldIsTheNonMagneticSuspension) {

@@ -208,26 +208,29 @@ int run_table1(const StudyOptions& options) {
 
 // ./magchain verify table1-sensitivity: the modelling and coupling parameters of the
 // chain runs varied one at a time around the table1 defaults (a/dp = 6, FE magnetics):
-// contact range and strength, the transport pressure, the magnetic re-solve distance and
-// the film cut-off; sigma*, tilt and gap. Every variant exists twice: with the speed of
-// sound from the flow (the default since the Mn = 0.016 excess was traced to it) and, as
-// measured before that, with the cylinders' magnetic loads in it (labels ..._cmag_...).
+// contact range and strength, the transport pressure, the magnetic re-solve distance, the
+// film cut-off and the density variation (c twice as high); sigma*, tilt and gap. Every variant
+// exists twice: with the speed of sound from the flow (the default since the Mn = 0.016 excess was
+// traced to it) and, as measured before that, with the cylinders' magnetic loads in it (labels
+// ..._cmag_...).
 int run_table1_sensitivity(const StudyOptions& options) {
   struct Variant {
     std::string label, parameter, value;
   };
-  const std::vector<Variant> variants = {{"baseline", "baseline", ""},
-                                         {"contact_range_half", "Contact/range", "0.0333333 mm"},
-                                         {"contact_range_double", "Contact/range", "0.133333 mm"},
-                                         {"contact_range_quarter", "Contact/range", "0.0166667 mm"},
-                                         {"contact_strength_300", "Contact/strength", "300"},
-                                         {"transport_0.3", "SPH/transport pressure", "0.3"},
-                                         {"transport_3", "SPH/transport pressure", "3"},
-                                         {"resolve_0.003", "Magnetics/re-solve distance", "0.003"},
-                                         {"resolve_0.03", "Magnetics/re-solve distance", "0.03"},
-                                         {"film_0.5", "Lubrication/cutoff", "0.5"},
-                                         {"film_1", "Lubrication/cutoff", "1"},
-                                         {"film_2", "Lubrication/cutoff", "2"}};
+  const std::vector<Variant> variants = {
+      {"baseline", "baseline", ""},
+      {"contact_range_half", "Contact/range", "0.0333333 mm"},
+      {"contact_range_double", "Contact/range", "0.133333 mm"},
+      {"contact_range_quarter", "Contact/range", "0.0166667 mm"},
+      {"contact_strength_300", "Contact/strength", "300"},
+      {"transport_0.3", "SPH/transport pressure", "0.3"},
+      {"transport_3", "SPH/transport pressure", "3"},
+      {"resolve_0.003", "Magnetics/re-solve distance", "0.003"},
+      {"resolve_0.03", "Magnetics/re-solve distance", "0.03"},
+      {"film_0.5", "Lubrication/cutoff", "0.5"},
+      {"film_1", "Lubrication/cutoff", "1"},
+      {"film_2", "Lubrication/cutoff", "2"},
+      {"density_variation_0.0025", "SPH/density variation", "0.0025"}};
   const std::vector<double> masons =
       options.quick ? std::vector<double>{0.016} : std::vector<double>{0.016, 0.16};
   struct Run {
@@ -266,7 +269,8 @@ int run_table1_sensitivity(const StudyOptions& options) {
       "(baseline: Contact/range = a/18.75 = 0.0667 mm, Contact/strength = 100, "
       "SPH/transport pressure = 1 (p_t = rho c_flow^2, c_flow the speed of sound without "
       "the magnetic loads), Magnetics/re-solve distance = 0.01 a, Lubrication/cutoff = 0: "
-      "no sub-grid film (pinned; the film rows switch it on with h_c in particle spacings)). "
+      "no sub-grid film (pinned; the film rows switch it on with h_c in particle spacings), "
+      "SPH/density variation = 0.01 (its row: 0.0025, c twice as high)). "
       "speed_of_sound = flow: c from the flow alone (the default, c = 0.40 m/s); "
       "flow+magnetic: SPH/magnetic loads in speed of sound = true, c also from the "
       "cylinders' largest magnetic force per mass (c = 1.31 m/s at Mn = 0.016), as every "

@@ -14,6 +14,7 @@
 #include "verification/case_runner.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
+#include "verification/time_integrations.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,33 +23,6 @@
 
 namespace magchain::verification {
 namespace {
-
-struct Integration {
-  std::string name;                   // the table's variant column
-  std::vector<std::string> overrides; // its settings on top of the scene's
-};
-
-// The time integrations: the scene's settings that make each (docs/method.md).
-const std::vector<Integration>& integrations() {
-  static const std::vector<Integration> list = {
-      {"explicit", {"SPH/viscous step=explicit"}},
-      {"implicit", {"SPH/viscous step=implicit"}},
-      {"crank-nicolson",
-       {"SPH/viscous step=crank-nicolson", "SPH/body coupling=monolithic",
-        "SPH/transport shift time=explicit"}},
-      {"projection",
-       {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
-        "SPH/body coupling=monolithic", "Contact/implicit=true"}},
-      {"projection-backward-euler",
-       {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
-        "Contact/implicit=true", "SPH/implicit viscous preconditioner=two-level",
-        "SPH/pressure preconditioner=two-level"}},
-      {"projection-two-level",
-       {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
-        "SPH/body coupling=monolithic", "Contact/implicit=true",
-        "SPH/implicit viscous preconditioner=two-level", "SPH/pressure preconditioner=two-level"}}};
-  return list;
-}
 
 struct TimeCase {
   Integration integration;
@@ -115,7 +89,7 @@ std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, doubl
 int run_time_to_solution(const StudyOptions& options) {
   std::vector<TimeCase> cases;
   for (double r : {6.0, 9.0, 12.5, 18.75})
-    for (const Integration& integration : integrations()) {
+    for (const Integration& integration : time_integrations()) {
       // to the steady state, the explicit step stops at a/dp = 9 (a/dp = 18.75: about 5e5
       // steps per strain)
       if (!options.quick && integration.name == "explicit" && r > 9)

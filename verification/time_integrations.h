@@ -1,0 +1,45 @@
+// The time integrations that the studies compare (time-to-solution, chain-loads): each
+// variant's name and the scene settings that make it (docs/method.md).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace magchain::verification {
+
+struct Integration {
+  std::string name;                   // the tables' variant column
+  std::vector<std::string> overrides; // its settings on top of the scene's
+};
+
+inline const std::vector<Integration>& time_integrations() {
+  static const std::vector<Integration> list = {
+      {"explicit", {"SPH/viscous step=explicit"}},
+      {"implicit", {"SPH/viscous step=implicit"}},
+      {"crank-nicolson",
+       {"SPH/viscous step=crank-nicolson", "SPH/body coupling=monolithic",
+        "SPH/transport shift time=explicit"}},
+      {"projection",
+       {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
+        "SPH/body coupling=monolithic", "Contact/implicit=true"}},
+      {"projection-backward-euler",
+       {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
+        "Contact/implicit=true", "SPH/implicit viscous preconditioner=two-level",
+        "SPH/pressure preconditioner=two-level"}},
+      {"projection-two-level",
+       {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
+        "SPH/body coupling=monolithic", "Contact/implicit=true",
+        "SPH/implicit viscous preconditioner=two-level", "SPH/pressure preconditioner=two-level"}}};
+  return list;
+}
+
+/// The variant of that name (std::invalid_argument if there is none).
+inline const Integration& time_integration(const std::string& name) {
+  for (const auto& i : time_integrations())
+    if (i.name == name)
+      return i;
+  throw std::invalid_argument("no time integration named " + name);
+}
+
+} // namespace magchain::verification
