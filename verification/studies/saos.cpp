@@ -117,22 +117,35 @@ struct Finding {
   std::function<std::pair<std::string, bool>()> check;
 };
 
-int run_saos(const StudyOptions& options) {
-  const int a_over_dp = options.quick ? 4 : 6;
-  const int periods = options.quick ? 2 : 3;
-  const auto cases = study_cases(options.quick);
+// The variant's resolution and length: --quick is coarser and shorter.
+struct Variant {
+  bool quick;
+  int a_over_dp;
+  int periods;
+};
 
+Variant variant_of(const StudyOptions& options) {
+  return {options.quick, options.quick ? 4 : 6, options.quick ? 2 : 3};
+}
+
+// The two particle Reynolds numbers of the Mn scan, and the paper's reference case (N = 9,
+// Mn = 0.039) that several findings compare against.
+const std::string re_low = "0.003125", re_high = "0.0125";
+const std::string chain9_mn0039 = "0.039@" + re_low;
+
+// The study as one sweep of explicit cases on top of the base case and the fixed settings.
+SweepSpec saos_sweep_spec(const Variant& variant, const std::vector<SaosCase>& cases) {
   SweepSpec spec;
   spec.source_file = "verify saos";
   spec.base_case = "cases/saos_chain9.prm";
-  spec.output_directory = options.quick ? "output/verify-saos-quick" : "output/verify-saos";
+  spec.output_directory = variant.quick ? "output/verify-saos-quick" : "output/verify-saos";
   spec.threads_per_case = 1;
-  spec.fixed = {{"SPH/particles per radius", std::to_string(a_over_dp)},
-                {"Time/periods", std::to_string(periods)},
+  spec.fixed = {{"SPH/particles per radius", std::to_string(variant.a_over_dp)},
+                {"Time/periods", std::to_string(variant.periods)},
                 {"Rheology/analysis periods", "1"}};
   // The FE solve (0.37 s for the chain of 9) dominates at a/dp = 4 when re-solved every
   // 0.01 a of motion (P1 travels about 4 a per period): --quick holds the forces for 0.05 a.
-  if (options.quick)
+  if (variant.quick)
     spec.fixed.push_back({"Magnetics/re-solve distance", "0.05"});
   spec.labels = {
       {"Particles/chain cylinders", "N"},         {"Magnetics/Mason number", "Mn"},
@@ -141,9 +154,13 @@ int run_saos(const StudyOptions& options) {
       {"Flow/angular frequency", "omega"},        {"Flow/shear rate amplitude", "gdot0"}};
   for (const auto& c : cases)
     spec.explicit_cases.push_back(c.settings);
-  const auto sweep_cases = expand_sweep(spec);
-  // Cases finished by this very magchain binary are kept (the study resumes); a rebuilt
-  // binary starts from scratch, so that the results come from the code as it is now.
+  return spec;
+}
+
+// Runs the cases as `magchain run` children, as many at a time as there are cores. Cases
+// finished by this very magchain binary are kept (the study resumes); a rebuilt binary
+// starts from scratch, so that the results come from the code as it is now.
+int run_cases(const SweepSpec& spec) {
   const std::string stamp_path = spec.output_directory + "/magchain-binary.txt";
   const std::string stamp = binary_stamp(MAGCHAIN_BINARY);
   if (read_text(stamp_path) != stamp) {
@@ -154,138 +171,156 @@ int run_saos(const StudyOptions& options) {
   SweepOptions sweep_options;
   sweep_options.executable = MAGCHAIN_BINARY;
   sweep_options.jobs = std::max(1u, std::thread::hardware_concurrency());
-  const int sweep_status = run_sweep(spec, sweep_options);
+  return run_sweep(spec, sweep_options);
+}
 
+// A table cell: `precision` significant digits, "-" for a missing number.
+std::string cell(double v, int precision = 4) {
+  if (std::isnan(v))
+    return "-";
+  if (std::isinf(v))
+    return v > 0 ? "inf" : "-inf";
+  return ResultsTable::number(v, precision);
+}
+
+ResultsTable saos_table() {
+  return ResultsTable("saos", {"case",
+                               "role",
+                               "N",
+                               "mason",
+                               "re_p",
+                               "omega",
+                               "gamma0",
+                               "G_abs_norm",
+                               "psi_deg",
+                               "G_storage",
+                               "eta_dynamic",
+                               "G_storage_norm",
+                               "eta_dynamic_norm",
+                               "G_abs",
+                               "G_loss",
+                               "third_ratio",
+                               "fifth_ratio",
+                               "psi_x_gamma_deg",
+                               "psi_sigma_x_deg",
+                               "P1_amplitude_over_a",
+                               "tilt_amplitude_deg",
+                               "stokes",
+                               "G_abs_norm_exact",
+                               "psi_exact_deg",
+                               "a_over_dp",
+                               "periods",
+                               "particles",
+                               "steps",
+                               "status",
+                               "wall_time_s",
+                               "cpu_time_s",
+                               "quick"});
+}
+
+// The exact |G*|/(eta0 w) and Psi [deg] of the Newtonian fluid of a case (Appendix A).
+std::pair<std::string, std::string> newtonian_exact_cells(const SweepSpec& spec,
+                                                          const SweepCase& sweep_case) {
+  const Scene scene = read_scene(spec.base_case, sweep_case.overrides);
+  const reference::NewtonianOscillatoryShear exact(
+      scene.fluid.density, scene.fluid.viscosity, scene.domain.height,
+      scene.flow.wall_speed(scene.domain.height), scene.flow.angular_frequency);
+  return {cell(exact.modulus() / (scene.fluid.viscosity * scene.flow.angular_frequency)),
+          cell(exact.phase_angle() * 180 / M_PI)};
+}
+
+// The cases' summaries by case id, and the time they took.
+struct GatheredCases {
   std::map<std::string, CaseSummary> by_id;
-  ResultsTable table("saos", {"case",
-                              "role",
-                              "N",
-                              "mason",
-                              "re_p",
-                              "omega",
-                              "gamma0",
-                              "G_abs_norm",
-                              "psi_deg",
-                              "G_storage",
-                              "eta_dynamic",
-                              "G_storage_norm",
-                              "eta_dynamic_norm",
-                              "G_abs",
-                              "G_loss",
-                              "third_ratio",
-                              "fifth_ratio",
-                              "psi_x_gamma_deg",
-                              "psi_sigma_x_deg",
-                              "P1_amplitude_over_a",
-                              "tilt_amplitude_deg",
-                              "stokes",
-                              "G_abs_norm_exact",
-                              "psi_exact_deg",
-                              "a_over_dp",
-                              "periods",
-                              "particles",
-                              "steps",
-                              "status",
-                              "wall_time_s",
-                              "cpu_time_s",
-                              "quick"});
-  auto num = [](double v, int p = 4) {
-    if (std::isnan(v))
-      return std::string("-");
-    if (std::isinf(v))
-      return std::string(v > 0 ? "inf" : "-inf");
-    return ResultsTable::number(v, p);
-  };
   double wall_total = 0, cpu_total = 0;
-  std::map<std::string, double> cpu_by_role;
+  std::map<std::string, double> cpu_by_role; // the most CPU time of one case per role
+};
+
+// Reads each case's summary and adds its row to `table`.
+GatheredCases gather_rows(const std::vector<SaosCase>& cases, const SweepSpec& spec,
+                          const std::vector<SweepCase>& sweep_cases, const Variant& variant,
+                          ResultsTable& table) {
+  GatheredCases gathered;
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const CaseSummary s = read_case_summary(spec, sweep_cases[k]);
-    by_id[cases[k].id] = s;
+    gathered.by_id[cases[k].id] = s;
     const auto& v = s.values;
-    std::string exact_g = "-", exact_psi = "-";
-    if (cases[k].role == "newtonian") {
-      const Scene scene = read_scene(spec.base_case, sweep_cases[k].overrides);
-      const reference::NewtonianOscillatoryShear exact(
-          scene.fluid.density, scene.fluid.viscosity, scene.domain.height,
-          scene.flow.wall_speed(scene.domain.height), scene.flow.angular_frequency);
-      exact_g = num(exact.modulus() / (scene.fluid.viscosity * scene.flow.angular_frequency));
-      exact_psi = num(exact.phase_angle() * 180 / M_PI);
-    }
+    std::pair<std::string, std::string> exact{"-", "-"};
+    if (cases[k].role == "newtonian")
+      exact = newtonian_exact_cells(spec, sweep_cases[k]);
     const double wall = v.at("wall_time_s"), cpu = v.at("cpu_time_s");
     if (std::isfinite(wall))
-      wall_total += wall;
+      gathered.wall_total += wall;
     if (std::isfinite(cpu)) {
-      cpu_total += cpu;
-      cpu_by_role[cases[k].role] = std::max(cpu_by_role[cases[k].role], cpu);
+      gathered.cpu_total += cpu;
+      double& most = gathered.cpu_by_role[cases[k].role];
+      most = std::max(most, cpu);
     }
-    table.add_row({cases[k].id,
-                   cases[k].role,
-                   num(v.at("N")),
-                   num(v.at("mason")),
-                   num(v.at("re_p")),
-                   num(v.at("omega")),
-                   num(v.at("gamma0")),
-                   num(v.at("G_abs_norm")),
-                   num(v.at("psi_deg")),
-                   num(v.at("G_storage")),
-                   num(v.at("eta_dynamic")),
-                   num(v.at("G_storage_norm")),
-                   num(v.at("eta_dynamic_norm")),
-                   num(v.at("G_abs")),
-                   num(v.at("G_loss")),
-                   num(v.at("third_ratio"), 2),
-                   num(v.at("fifth_ratio"), 2),
-                   num(v.at("psi_x_gamma_deg")),
-                   num(v.at("psi_sigma_x_deg")),
-                   num(v.at("P1_amplitude_over_a"), 3),
-                   num(v.at("tilt_amplitude_deg"), 3),
-                   num(v.at("stokes"), 3),
-                   exact_g,
-                   exact_psi,
-                   std::to_string(a_over_dp),
-                   std::to_string(periods),
-                   num(v.at("particles"), 6),
-                   num(v.at("steps"), 7),
-                   s.status,
-                   num(wall, 4),
-                   num(v.at("cpu_time_s"), 4),
-                   options.quick ? "1" : "0"});
+    std::vector<std::string> row = {cases[k].id, cases[k].role};
+    for (const char* column :
+         {"N", "mason", "re_p", "omega", "gamma0", "G_abs_norm", "psi_deg", "G_storage",
+          "eta_dynamic", "G_storage_norm", "eta_dynamic_norm", "G_abs", "G_loss"})
+      row.push_back(cell(v.at(column)));
+    row.insert(row.end(),
+               {cell(v.at("third_ratio"), 2), cell(v.at("fifth_ratio"), 2),
+                cell(v.at("psi_x_gamma_deg")), cell(v.at("psi_sigma_x_deg")),
+                cell(v.at("P1_amplitude_over_a"), 3), cell(v.at("tilt_amplitude_deg"), 3),
+                cell(v.at("stokes"), 3), exact.first, exact.second,
+                std::to_string(variant.a_over_dp), std::to_string(variant.periods),
+                cell(v.at("particles"), 6), cell(v.at("steps"), 7), s.status, cell(wall, 4),
+                cell(v.at("cpu_time_s"), 4), variant.quick ? "1" : "0"});
+    table.add_row(row);
   }
+  return gathered;
+}
 
-  // The paper's qualitative findings (values.md, Tables 2-3, Figs 10, 12, 14-15, 18, 20).
-  auto value = [&](const std::string& id, const std::string& column) {
-    const auto it = by_id.find(id);
-    if (it == by_id.end() || it->second.status != "completed")
+// A result column of a completed case; NaN where the case is missing or did not complete.
+class CaseValues {
+public:
+  explicit CaseValues(const std::map<std::string, CaseSummary>& by_id) : by_id_(by_id) {}
+  double operator()(const std::string& id, const std::string& column) const {
+    const auto it = by_id_.find(id);
+    if (it == by_id_.end() || it->second.status != "completed")
       return std::nan("");
     return it->second.values.at(column);
-  };
-  auto g = [&](const std::string& id) { return value(id, "G_abs_norm"); };
-  auto psi = [&](const std::string& id) { return value(id, "psi_deg"); };
-  auto f = [&](double x) { return num(x, 3); };
-  auto all_finite = [](std::initializer_list<double> xs) {
-    for (double x : xs)
-      if (!std::isfinite(x))
-        return false;
-    return true;
-  };
-  const std::string lo = "0.003125", hi = "0.0125";
-  // One row per arrow of the paper's Tables 2 and 3 (and Fig. 18): the change of one
-  // quantity from case `from` to case `to`; +1 up, -1 down.
-  struct Arrow {
-    std::string source, change, from, to;
-    std::vector<std::pair<std::string, int>> quantities; // column, expected direction
-  };
-  const std::string n9 = "0.039@" + lo;
-  const std::vector<Arrow> arrows = {
+  }
+  double modulus(const std::string& id) const { return (*this)(id, "G_abs_norm"); }
+  double phase(const std::string& id) const { return (*this)(id, "psi_deg"); }
+
+private:
+  const std::map<std::string, CaseSummary>& by_id_;
+};
+
+// A number in the findings' table.
+std::string finding_number(double x) {
+  return cell(x, 3);
+}
+
+bool all_finite(std::initializer_list<double> xs) {
+  for (double x : xs)
+    if (!std::isfinite(x))
+      return false;
+  return true;
+}
+
+// One row per arrow of the paper's Tables 2 and 3 (and Fig. 18): the change of one
+// quantity from case `from` to case `to`; +1 up, -1 down.
+struct Arrow {
+  std::string source, change, from, to;
+  std::vector<std::pair<std::string, int>> quantities; // column, expected direction
+};
+
+std::vector<Arrow> paper_arrows() {
+  return {
       {"Table 2",
        "presence of particles (Newtonian fluid -> no-field suspension)",
-       "newtonian@" + lo,
-       "inf@" + lo,
+       "newtonian@" + re_low,
+       "inf@" + re_low,
        {{"G_abs_norm", +1}, {"psi_deg", +1}, {"G_storage_norm", -1}, {"eta_dynamic_norm", +1}}},
       {"Table 2",
        "increasing inertia, no field",
-       "inf@" + lo,
-       "inf@" + hi,
+       "inf@" + re_low,
+       "inf@" + re_high,
        {{"G_abs_norm", +1},
         {"psi_deg", +1},
         {"G_storage_norm", -1},
@@ -293,8 +328,8 @@ int run_saos(const StudyOptions& options) {
         {"tilt_amplitude_deg", -1}}},
       {"Table 2",
        "strengthening the field with inertia (Mn = inf -> 0.039)",
-       "inf@" + hi,
-       "0.039@" + hi,
+       "inf@" + re_high,
+       "0.039@" + re_high,
        {{"G_abs_norm", -1},
         {"psi_deg", -1},
         {"G_storage_norm", +1},
@@ -302,7 +337,7 @@ int run_saos(const StudyOptions& options) {
         {"tilt_amplitude_deg", -1}}},
       {"Table 2, Figs 20, 22",
        "increasing frequency above 2 pi (constant gamma0 and H0)",
-       n9,
+       chain9_mn0039,
        "omega=4 pi",
        {{"G_abs", -1},
         {"psi_deg", +1},
@@ -311,8 +346,8 @@ int run_saos(const StudyOptions& options) {
         {"tilt_amplitude_deg", +1}}},
       {"Table 3",
        "increasing inertia, strong field (Mn = 0.016)",
-       "0.016@" + lo,
-       "0.016@" + hi,
+       "0.016@" + re_low,
+       "0.016@" + re_high,
        {{"G_abs_norm", -1},
         {"psi_deg", +1},
         {"G_storage_norm", -1},
@@ -320,8 +355,8 @@ int run_saos(const StudyOptions& options) {
         {"tilt_amplitude_deg", +1}}},
       {"Table 3, Fig. 12",
        "strengthening a strong field (Mn = 0.039 -> 0.016)",
-       n9,
-       "0.016@" + lo,
+       chain9_mn0039,
+       "0.016@" + re_low,
        {{"G_abs_norm", +1},
         {"psi_deg", -1},
         {"G_storage_norm", +1},
@@ -330,7 +365,7 @@ int run_saos(const StudyOptions& options) {
       {"Table 3, Figs 20, 22",
        "increasing frequency up to 2 pi (constant gamma0 and H0)",
        "omega=pi",
-       n9,
+       chain9_mn0039,
        {{"G_abs", +1},
         {"psi_deg", -1},
         {"G_storage", +1},
@@ -339,9 +374,13 @@ int run_saos(const StudyOptions& options) {
       {"Fig. 18",
        "blockage N = 5 -> 9 (Mn = 0.039)",
        "N5/0.039",
-       n9,
+       chain9_mn0039,
        {{"G_abs_norm", +1}, {"psi_deg", -1}}},
   };
+}
+
+// One finding per quantity of each arrow: did it change in the paper's direction?
+std::vector<Finding> arrow_findings(const CaseValues& value) {
   const std::map<std::string, std::string> quantity_name = {
       {"G_abs_norm", "|G*|/(eta0 w)"},
       {"psi_deg", "Psi [deg]"},
@@ -354,33 +393,39 @@ int run_saos(const StudyOptions& options) {
       {"G_storage", "G' [Pa] (elasticity)"},
       {"eta_dynamic", "eta' [Pa s] (viscous dissipation)"}};
   std::vector<Finding> findings;
-  for (const auto& arrow : arrows)
+  for (const auto& arrow : paper_arrows())
     for (const auto& [column, direction] : arrow.quantities) {
       const std::string from = arrow.from, to = arrow.to, col = column;
       const int expected = direction;
-      findings.push_back(
-          {arrow.source + ": " + arrow.change + " (" + from + " -> " + to +
-               "): " + quantity_name.at(column),
-           expected > 0 ? "up" : "down", [&value, &f, &all_finite, from, to, col, expected] {
-             const double a = value(from, col), b = value(to, col);
-             if (!all_finite({a, b}))
-               return std::make_pair(std::string(), false);
-             return std::make_pair(f(a) + " -> " + f(b) + " (" + (b > a ? "up" : "down") + ")",
-                                   (b - a) * expected > 0);
-           }});
+      findings.push_back({arrow.source + ": " + arrow.change + " (" + from + " -> " + to +
+                              "): " + quantity_name.at(column),
+                          expected > 0 ? "up" : "down", [&value, from, to, col, expected] {
+                            const double a = value(from, col), b = value(to, col);
+                            if (!all_finite({a, b}))
+                              return std::make_pair(std::string(), false);
+                            return std::make_pair(finding_number(a) + " -> " + finding_number(b) +
+                                                      " (" + (b > a ? "up" : "down") + ")",
+                                                  (b - a) * expected > 0);
+                          }});
     }
-  const std::vector<Finding> observations = {
+  return findings;
+}
+
+// The paper's findings on Psi and |G*| against Mn and Re_p (Figs 9-10).
+std::vector<Finding> phase_angle_findings(const CaseValues& value) {
+  const auto f = finding_number;
+  return {
       {"no field (Mn = inf): Psi > 90 deg", "Psi > 90 deg at all Re_p shown (Fig. 10b)",
-       [&] {
-         const double a = psi("inf@" + lo), b = psi("inf@" + hi);
-         return std::make_pair(all_finite({a, b}) ? "Psi = " + f(a) + " (Re_p " + lo + "), " +
-                                                        f(b) + " (Re_p " + hi + ")"
+       [&value, f] {
+         const double a = value.phase("inf@" + re_low), b = value.phase("inf@" + re_high);
+         return std::make_pair(all_finite({a, b}) ? "Psi = " + f(a) + " (Re_p " + re_low + "), " +
+                                                        f(b) + " (Re_p " + re_high + ")"
                                                   : std::string(),
                                all_finite({a, b}) && a > 90 && b > 90);
        }},
       {"strong field, Re_p = 0.003125: 0 < Psi < 90 deg", "acute at Mn = 0.028 (Figs 9b, 10b)",
-       [&] {
-         const double a = psi("0.016@" + lo), b = psi(n9);
+       [&value, f] {
+         const double a = value.phase("0.016@" + re_low), b = value.phase(chain9_mn0039);
          return std::make_pair(all_finite({a, b})
                                    ? "Psi = " + f(a) + " (Mn 0.016), " + f(b) + " (Mn 0.039)"
                                    : std::string(),
@@ -388,8 +433,9 @@ int run_saos(const StudyOptions& options) {
        }},
       {"|G*| decreases with Mn (Re_p = 0.003125, Mn 0.016 -> 0.039 -> 0.16)",
        "decreasing where Psi < 90 deg (Fig. 10a)",
-       [&] {
-         const double a = g("0.016@" + lo), b = g(n9), c = g("0.16@" + lo);
+       [&value, f] {
+         const double a = value.modulus("0.016@" + re_low), b = value.modulus(chain9_mn0039),
+                      c = value.modulus("0.16@" + re_low);
          return std::make_pair(all_finite({a, b, c})
                                    ? "|G*|/(eta0 w) = " + f(a) + ", " + f(b) + ", " + f(c)
                                    : std::string(),
@@ -397,8 +443,9 @@ int run_saos(const StudyOptions& options) {
        }},
       {"Psi against Mn at Re_p = 0.003125 (Mn 0.016, 0.039, 0.16): a minimum near Mn = 0.04",
        "Psi falls with Mn below Mn ~ 0.04 and rises above (Fig. 10b; conclusions)",
-       [&] {
-         const double a = psi("0.016@" + lo), b = psi(n9), c = psi("0.16@" + lo);
+       [&value, f] {
+         const double a = value.phase("0.016@" + re_low), b = value.phase(chain9_mn0039),
+                      c = value.phase("0.16@" + re_low);
          return std::make_pair(all_finite({a, b, c})
                                    ? "Psi = " + f(a) + ", " + f(b) + ", " + f(c) + " deg"
                                    : std::string(),
@@ -406,17 +453,28 @@ int run_saos(const StudyOptions& options) {
        }},
       {"Psi turns obtuse near Mn = 0.04 at Re_p = 0.0125",
        "Psi ~ 90 deg at Mn ~ 0.04 (0.08 at Re_p = 0.00625), Fig. 10b",
-       [&] {
-         const double a = psi("0.016@" + hi), b = psi("0.039@" + hi), c = psi("inf@" + hi);
+       [&value, f] {
+         const double a = value.phase("0.016@" + re_high), b = value.phase("0.039@" + re_high),
+                      c = value.phase("inf@" + re_high);
          return std::make_pair(all_finite({a, b, c}) ? "Psi = " + f(a) + " (Mn 0.016), " + f(b) +
                                                            " (0.039), " + f(c) + " (inf)"
                                                      : std::string(),
                                a < 90 && std::abs(b - 90) < 10 && c > 90);
        }},
+  };
+}
+
+// The paper's findings on the chain's deflection phase, the range of Psi over all
+// suspensions and the linearity of the response.
+std::vector<Finding> response_findings(const CaseValues& value,
+                                       const std::vector<SaosCase>& cases) {
+  const auto f = finding_number;
+  return {
       {"P1 deflection phase Psi^{x-gamma} (Re_p = 0.003125): no field vs Mn = 0.039",
        "no field: small lag (< 0); Mn = 0.039: lead (> 0) (Figs 14, 15a)",
-       [&] {
-         const double a = value("inf@" + lo, "psi_x_gamma_deg"), b = value(n9, "psi_x_gamma_deg");
+       [&value, f] {
+         const double a = value("inf@" + re_low, "psi_x_gamma_deg"),
+                      b = value(chain9_mn0039, "psi_x_gamma_deg");
          return std::make_pair(all_finite({a, b})
                                    ? "Psi^{x-gamma} = " + f(a) + " (inf), " + f(b) + " (0.039) deg"
                                    : std::string(),
@@ -424,13 +482,13 @@ int run_saos(const StudyOptions& options) {
        }},
       {"viscous response dominates: 45 <= Psi <= 135 deg (all suspensions)",
        "pi/4 <= Psi <= 3 pi/4 in all cases (Fig. 10b)",
-       [&] {
+       [&value, &cases, f] {
          double lo_psi = 1e9, hi_psi = -1e9;
          int n = 0;
          for (const auto& c : cases)
-           if (c.role != "newtonian" && std::isfinite(psi(c.id))) {
-             lo_psi = std::min(lo_psi, psi(c.id));
-             hi_psi = std::max(hi_psi, psi(c.id));
+           if (c.role != "newtonian" && std::isfinite(value.phase(c.id))) {
+             lo_psi = std::min(lo_psi, value.phase(c.id));
+             hi_psi = std::max(hi_psi, value.phase(c.id));
              ++n;
            }
          return std::make_pair(n == 0 ? std::string()
@@ -439,7 +497,7 @@ int run_saos(const StudyOptions& options) {
        }},
       {"linearity at gamma0 = 0.127: 3rd and 5th harmonics small (< 5 % of the first)",
        "almost linear for gamma0 <= 0.13 (section 4.2)",
-       [&] {
+       [&value, &cases, f] {
          double third = 0, fifth = 0;
          int n = 0;
          for (const auto& c : cases) {
@@ -456,31 +514,46 @@ int run_saos(const StudyOptions& options) {
                                n > 0 && third < 0.05 && fifth < 0.05);
        }},
   };
-  findings.insert(findings.begin(), observations.begin(), observations.end());
-  std::ostringstream findings_md;
-  findings_md << "\n\n## Findings\n\n| finding | paper | magchain | agrees? |\n|---|---|---|---|\n";
+}
+
+// The findings' table in Markdown, and how many were checked and agree.
+struct FindingsTally {
+  std::string markdown;
   int agreeing = 0, checked = 0;
+};
+
+FindingsTally check_findings(const std::vector<Finding>& findings) {
+  FindingsTally tally;
+  std::ostringstream md;
+  md << "\n\n## Findings\n\n| finding | paper | magchain | agrees? |\n|---|---|---|---|\n";
   for (const auto& finding : findings) {
     const auto [observed, agrees] = finding.check();
     const bool missing = observed.empty();
-    findings_md << "| " << finding.finding << " | " << finding.paper << " | "
-                << (observed.empty() ? "(cases missing)" : observed) << " | "
-                << (missing  ? "not run"
-                    : agrees ? "yes"
-                             : "no")
-                << " |\n";
+    md << "| " << finding.finding << " | " << finding.paper << " | "
+       << (observed.empty() ? "(cases missing)" : observed) << " | "
+       << (missing  ? "not run"
+           : agrees ? "yes"
+                    : "no")
+       << " |\n";
     if (!missing) {
-      ++checked;
-      agreeing += agrees;
+      ++tally.checked;
+      tally.agreeing += agrees;
     }
   }
+  tally.markdown = md.str();
+  return tally;
+}
+
+// The notes of saos.md: what the cases and columns are, the time taken, the findings.
+std::string study_notes(const Variant& variant, const GatheredCases& gathered,
+                        const FindingsTally& tally) {
   std::ostringstream notes;
   notes << "Cases: cases/saos_chain9.prm (N = 9, chi = 0.1, L = 0.01 m, H = 0.025 m, a = 1.25 mm, "
            "gamma0 = 0.4/pi, omega = 2 pi, FE magnetics re-solved after "
-        << (options.quick ? "0.05" : "0.01")
+        << (variant.quick ? "0.05" : "0.01")
         << " a of motion, "
            "contact range a/18.75) at a/dp = "
-        << a_over_dp << " (the paper: 18.75), " << periods
+        << variant.a_over_dp << " (the paper: 18.75), " << variant.periods
         << " periods from the vertical chain in the linear shear profile, harmonic fit over the "
            "last period. Rows: newtonian = no cylinders (the same fluid, exact Appendix A value "
            "in G_abs_norm_exact); no field = H0 = 0 (mason = inf); N5/x = a chain of 5; omega=x = "
@@ -496,18 +569,40 @@ int run_saos(const StudyOptions& options) {
            "`magchain run` child process on one thread, two at a time; wall_time_s is per case "
            "(on a machine shared with other work it includes waiting for a core), cpu_time_s "
            "the CPU time of its process ("
-        << num(wall_total, 4) << " s wall and " << num(cpu_total, 4)
+        << cell(gathered.wall_total, 4) << " s wall and " << cell(gathered.cpu_total, 4)
         << " s CPU in all; the most CPU per role:";
-  for (const auto& [role, cpu] : cpu_by_role)
-    notes << " " << role << " " << num(cpu, 4) << " s;";
-  notes << "). Findings agreeing: " << agreeing << " of " << checked << " checked."
-        << findings_md.str();
+  for (const auto& [role, cpu] : gathered.cpu_by_role)
+    notes << " " << role << " " << cell(cpu, 4) << " s;";
+  notes << "). Findings agreeing: " << tally.agreeing << " of " << tally.checked << " checked."
+        << tally.markdown;
+  return notes.str();
+}
+
+int run_saos(const StudyOptions& options) {
+  const Variant variant = variant_of(options);
+  const auto cases = study_cases(options.quick);
+  const SweepSpec spec = saos_sweep_spec(variant, cases);
+  const auto sweep_cases = expand_sweep(spec);
+  const int sweep_status = run_cases(spec);
+
+  ResultsTable table = saos_table();
+  const GatheredCases gathered = gather_rows(cases, spec, sweep_cases, variant, table);
+
+  // The paper's qualitative findings (values.md, Tables 2-3, Figs 10, 12, 14-15, 18, 20).
+  const CaseValues values(gathered.by_id);
+  std::vector<Finding> findings = phase_angle_findings(values);
+  const std::vector<Finding> response = response_findings(values, cases);
+  const std::vector<Finding> arrows = arrow_findings(values);
+  findings.insert(findings.end(), response.begin(), response.end());
+  findings.insert(findings.end(), arrows.begin(), arrows.end());
+  const FindingsTally tally = check_findings(findings);
+
   const std::string command =
       std::string("./magchain verify saos") + (options.quick ? " --quick" : "");
   table.write(options.results_directory, "SAOS of a magnetic chain (paper, section 4.2)", command,
-              notes.str());
-  std::cerr << "wrote " << options.results_directory << "/saos.{csv,md}: " << agreeing << " of "
-            << checked << " findings agree\n";
+              study_notes(variant, gathered, tally));
+  std::cerr << "wrote " << options.results_directory << "/saos.{csv,md}: " << tally.agreeing
+            << " of " << tally.checked << " findings agree\n";
   return sweep_status;
 }
 
