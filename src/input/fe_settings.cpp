@@ -1,6 +1,7 @@
 #include "src/input/fe_settings.h"
 
 #include "src/input/input_error.h"
+#include "src/input/parameter_text.h"
 #include "src/input/units.h"
 
 #include "fem/mesh_generator.h"
@@ -11,75 +12,70 @@
 namespace magchain {
 
 void declare_fe_parameters(dealii::ParameterHandler& prm) {
-  using dealii::Patterns::Anything;
   using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
   using dealii::Patterns::Selection;
-  prm.declare_entry("degree", "2", Anything(), "Polynomial degree of the FE_Q elements (>= 1)");
+  const FESettings defaults;
+  prm.declare_entry("degree", std::to_string(defaults.degree), Integer(1, 6),
+                    "Polynomial degree of the FE_Q elements (>= 1)");
   prm.declare_entry(
-      "mapping degree", "0", Anything(),
+      "mapping degree", std::to_string(defaults.mapping_degree), Integer(0),
       "Degree of the MappingQ that curves the cells along the circles; 0 = degree + 1");
-  prm.declare_entry("refinement cycles", "0", Anything(),
+  prm.declare_entry("refinement cycles", std::to_string(defaults.refinement_cycles), Integer(0),
                     "Adaptive refinement cycles (flux-jump estimator) after the fitted mesh");
-  prm.declare_entry("refine fraction", "0.3", Anything(),
+  prm.declare_entry("refine fraction", default_text(defaults.refine_fraction), Double(0, 0.99),
                     "Fraction of the estimated error whose cells are refined per cycle");
-  prm.declare_entry("linear solver", "cg-amg", Selection("cg-amg|direct"),
+  prm.declare_entry("linear solver", defaults.linear_solver, Selection("cg-amg|direct"),
                     "cg-amg: CG with Trilinos ML AMG; direct: UMFPACK (small problems)");
-  prm.declare_entry("solver tolerance", "1e-10", Anything(),
+  prm.declare_entry("solver tolerance", default_text(defaults.solver_tolerance), Double(0, 0.1),
                     "CG stopping tolerance relative to the norm of the right-hand side");
-  prm.declare_entry("free space radius", "200", Anything(),
+  prm.declare_entry("free space radius", default_text(defaults.free_space_radius), Double(2),
                     "Free space: radius of the outer circle in cylinder radii (beyond the "
                     "cluster's extent)");
   prm.declare_entry(
-      "free space boundary", "dipole robin", Selection("dipole robin|dirichlet"),
+      "free space boundary", defaults.free_space_boundary, Selection("dipole robin|dirichlet"),
       "Free space outer condition: dipole robin: dphi/dr + phi/R = 2 H0 y/R (exact "
       "for the uniform field plus a dipole); dirichlet: phi = H0 y (error ~ (a/R)^2)");
-  prm.declare_entry("cylinder mesh size", "0.2", Anything(),
+  prm.declare_entry("cylinder mesh size", default_text(defaults.cylinder_mesh_size), Double(0, 1),
                     "Cell size on the circles, in cylinder radii");
-  prm.declare_entry("gap cells", "3", Anything(),
+  prm.declare_entry("gap cells", default_text(defaults.gap_cells), Double(1, 100),
                     "Cells across the narrowest point of a gap (cylinder-cylinder or wall)");
-  prm.declare_entry("mesh grading", "0", Anything(),
+  prm.declare_entry("mesh grading", default_text(defaults.mesh_grading), Double(0, 2),
                     "Growth of the cell size per unit distance from the circles; 0 = the cylinder "
                     "mesh size, i.e. h = hc (1 + d/a)");
-  prm.declare_entry("max mesh size", "2", Anything(),
+  prm.declare_entry("max mesh size", default_text(defaults.max_mesh_size), Double(0, 1e6),
                     "Channel: largest cell size, in cylinder radii");
-  prm.declare_entry("cutoff width", "1", Anything(),
+  prm.declare_entry("cutoff width", default_text(defaults.cutoff_width), Double(0, 100),
                     "Volume force formula: width of the cut-off shell around each cylinder, in "
                     "radii (shrunk near walls)");
-  prm.declare_entry("force formula", "volume", Selection("volume|surface"),
+  prm.declare_entry("force formula", defaults.force_formula, Selection("volume|surface"),
                     "Reported force: volume (-int T : grad g, converges ~h^2p) or surface "
                     "(int T n on the fluid side); both are printed on stderr");
-  prm.declare_entry("reuse mesh", "true", Bool(),
+  prm.declare_entry("reuse mesh", default_text(defaults.reuse_mesh), Bool(),
                     "Move the mesh with the cylinders instead of regenerating it while the "
                     "gaps changed little");
-  prm.declare_entry("reuse strain", "0.2", Anything(),
+  prm.declare_entry("reuse strain", default_text(defaults.reuse_strain), Double(0, 1),
                     "Regenerate the mesh once a gap (between cylinders, or a cylinder and a "
                     "wall) changed by more than this fraction of its width since the mesh was "
                     "generated");
-  prm.declare_entry("reuse shear", "0.5", Anything(),
+  prm.declare_entry("reuse shear", default_text(defaults.reuse_shear), Double(0, 100),
                     "Regenerate the mesh once the two sides of a gap have slid along it, "
                     "relative to each other, by more than this fraction of its width since "
                     "the mesh was generated (its cells shear)");
-  prm.declare_entry("gmsh options", "", Anything(),
+  prm.declare_entry("gmsh options", "", structured_text,
                     "Numeric gmsh mesh options set after magchain's own, for studies of the "
                     "mesh generator: Mesh.Name = value, separated by commas (e.g. Mesh.Smoothing "
                     "= 0); empty: magchain's choice (Frontal-Delaunay, Blossom recombination)");
-  prm.declare_entry("vtu directory", "", Anything(),
+  prm.declare_entry("vtu directory", defaults.vtu_directory, structured_text,
                     "If not empty: write phi, H, |H|, mu and the mesh as VTU files there");
 }
 
 namespace {
-double number(dealii::ParameterHandler& prm, const std::string& name) {
-  return parse_quantity(prm.get(name), Dimension::dimensionless, "Magnetics/FE/" + name);
-}
-unsigned int integer(dealii::ParameterHandler& prm, const std::string& name, int minimum) {
-  const double value = number(prm, name);
-  if (value < minimum || value != static_cast<int>(value))
-    throw InputError("Magnetics/FE/" + name + " must be an integer >= " + std::to_string(minimum));
-  return static_cast<unsigned int>(value);
-}
+// A number in (low, high]: its pattern admits low as well.
 double in_range(dealii::ParameterHandler& prm, const std::string& name, double low, double high,
                 const std::string& range) {
-  const double value = number(prm, name);
+  const double value = prm.get_double(name);
   if (!(value > low && value <= high))
     throw InputError("Magnetics/FE/" + name + " must lie in " + range);
   return value;
@@ -107,21 +103,19 @@ std::vector<std::pair<std::string, double>> parse_gmsh_options(const std::string
 
 FESettings parse_fe_parameters(dealii::ParameterHandler& prm) {
   FESettings fe;
-  fe.degree = integer(prm, "degree", 1);
-  if (fe.degree > 6)
-    throw InputError("Magnetics/FE/degree must be an integer between 1 and 6");
-  fe.mapping_degree = integer(prm, "mapping degree", 0);
-  fe.refinement_cycles = integer(prm, "refinement cycles", 0);
+  fe.degree = static_cast<unsigned int>(prm.get_integer("degree"));
+  fe.mapping_degree = static_cast<unsigned int>(prm.get_integer("mapping degree"));
+  fe.refinement_cycles = static_cast<unsigned int>(prm.get_integer("refinement cycles"));
   fe.refine_fraction = in_range(prm, "refine fraction", 0, 0.99, "(0, 0.99]");
   fe.linear_solver = prm.get("linear solver");
   fe.solver_tolerance = in_range(prm, "solver tolerance", 0, 0.1, "(0, 0.1]");
-  fe.free_space_radius = number(prm, "free space radius");
+  fe.free_space_radius = prm.get_double("free space radius");
   if (fe.free_space_radius <= 2)
     throw InputError("Magnetics/FE/free space radius must be > 2 cylinder radii");
   fe.free_space_boundary = prm.get("free space boundary");
   fe.cylinder_mesh_size = in_range(prm, "cylinder mesh size", 0, 1, "(0, 1] radii");
-  fe.gap_cells = in_range(prm, "gap cells", 0.999, 100, "[1, 100]");
-  fe.mesh_grading = number(prm, "mesh grading");
+  fe.gap_cells = prm.get_double("gap cells");
+  fe.mesh_grading = prm.get_double("mesh grading");
   if (fe.mesh_grading != 0 && !(fe.mesh_grading > 0.01 && fe.mesh_grading <= 2))
     throw InputError("Magnetics/FE/mesh grading must be 0 or lie in (0.01, 2]");
   fe.max_mesh_size = in_range(prm, "max mesh size", 0, 1e6, "(0, 1e6] radii");

@@ -1,5 +1,6 @@
 // Parameters of the deal.II finite-element magnetostatic solver (subsection
-// "Magnetics" / "FE" of a scene). Declared and parsed in fe_settings.cpp.
+// "Magnetics" / "FE" of a scene). Declared, with these members' initialisers as the
+// defaults, and parsed in fe_settings.cpp.
 #pragma once
 
 #include <string>

@@ -1,6 +1,7 @@
 #include "src/input/scene.h"
 #include "sph/periodic.h"
 
+#include "src/input/parameter_text.h"
 #include "src/input/resources.h"
 #include "src/input/setting_conflicts.h"
 #include "src/input/units.h"
@@ -16,7 +17,9 @@
 namespace magchain {
 
 using dealii::ParameterHandler;
-using dealii::Patterns::Anything;
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
 using dealii::Patterns::Selection;
 
 namespace {
@@ -149,7 +152,7 @@ void apply_override(ParameterHandler& prm, const std::string& assignment) {
 // Inputs that are resolved once every section is read: they depend on other sections.
 struct GivenInputs {
   double reynolds = 0, particle_reynolds = 0; // Fluid: 0 = not given
-  double chain_cylinders = 0;                 // Particles: a generated chain
+  int chain_cylinders = 0;                    // Particles: a generated chain
   std::pair<double, bool> chain_gap{0, true}; // (value, in particle spacings)
   std::string chain_centre;
   std::pair<double, bool> contact_range{0, true}, lubrication_cutoff{0, true},
@@ -170,8 +173,11 @@ void declare_domain(ParameterHandler& prm) {
   prm.declare_entry("type", "channel", Selection("channel|free space"),
                     "channel: periodic in x, walls at y = 0 and y = H; free space: cylinders in "
                     "an unbounded fluid (magnetics only)");
-  prm.declare_entry("length", "0.01", Anything(), "Periodic length L of the channel [m]");
-  prm.declare_entry("height", "0.025", Anything(), "Channel height H (wall distance) [m]");
+  const DomainSettings defaults;
+  prm.declare_entry("length", default_text(defaults.length), quantity_with_unit,
+                    "Periodic length L of the channel [m]");
+  prm.declare_entry("height", default_text(defaults.height), quantity_with_unit,
+                    "Channel height H (wall distance) [m]");
 }
 
 void parse_domain(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
@@ -183,15 +189,17 @@ void parse_domain(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
 
 // ---- Fluid
 void declare_fluid(ParameterHandler& prm) {
-  prm.declare_entry("density", "1000", Anything(),
+  const FluidSettings defaults;
+  prm.declare_entry("density", default_text(defaults.density), quantity_with_unit,
                     "Fluid density rho [kg/m^3]. While Reynolds number or particle Reynolds "
                     "number is > 0, that one decides rho, and a --set of the density is an "
                     "error: --set it to 0 as well");
-  prm.declare_entry("viscosity", "1", Anything(), "Dynamic viscosity eta0 [Pa s]");
-  prm.declare_entry("particle Reynolds number", "0", Anything(),
+  prm.declare_entry("viscosity", default_text(defaults.viscosity), quantity_with_unit,
+                    "Dynamic viscosity eta0 [Pa s]");
+  prm.declare_entry("particle Reynolds number", "0", Double(0),
                     "If > 0: Re_p = rho gdot0 a^2 / eta0 sets the density (not with Reynolds "
                     "number)");
-  prm.declare_entry("Reynolds number", "0", Anything(),
+  prm.declare_entry("Reynolds number", "0", Double(0),
                     "If > 0: Re = rho gdot0 H^2 / eta0 sets the density (the paper changes Re "
                     "through rho)");
 }
@@ -199,9 +207,8 @@ void declare_fluid(ParameterHandler& prm) {
 void parse_fluid(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   scene.fluid.density = quantity(prm, "Fluid", "density", Dimension::density);
   scene.fluid.viscosity = quantity(prm, "Fluid", "viscosity", Dimension::dynamic_viscosity);
-  given.reynolds = quantity(prm, "Fluid", "Reynolds number", Dimension::dimensionless);
-  given.particle_reynolds =
-      quantity(prm, "Fluid", "particle Reynolds number", Dimension::dimensionless);
+  given.reynolds = prm.get_double("Reynolds number");
+  given.particle_reynolds = prm.get_double("particle Reynolds number");
 }
 
 // ---- Flow
@@ -209,13 +216,16 @@ void declare_flow(ParameterHandler& prm) {
   prm.declare_entry(
       "mode", "saos", Selection("saos|steady|rest"),
       "saos: walls at -/+ U0 cos(omega t); steady: walls at -/+ U0; rest: walls fixed");
-  prm.declare_entry("shear rate amplitude", "0.8", Anything(),
+  const FlowSettings defaults;
+  prm.declare_entry("shear rate amplitude", default_text(defaults.shear_rate_amplitude),
+                    quantity_with_unit,
                     "gdot0 = 2 U0 / H, the (amplitude of the) wall shear rate [1/s]");
-  prm.declare_entry("angular frequency", "2 pi", Anything(),
+  // The text of defaults.angular_frequency (tests/input/test_scene.cpp checks they agree).
+  prm.declare_entry("angular frequency", "2 pi", quantity_with_unit,
                     "omega of the oscillation [rad/s]; strain amplitude gamma0 = gdot0/omega");
   prm.declare_entry("initial velocity", "linear shear", Selection("rest|linear shear"),
                     "Initial fluid velocity: at rest, or the linear profile between the walls");
-  prm.declare_entry("body force", "0", Anything(),
+  prm.declare_entry("body force", default_text(defaults.body_force), quantity_with_unit,
                     "Body force per unit mass g along x on the fluid [m/s^2] (a pressure "
                     "gradient -dp/dx = rho g); with mode = rest it drives plane Poiseuille "
                     "flow, centreline speed g H^2 / (8 nu)");
@@ -237,28 +247,30 @@ void parse_flow(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
 
 // ---- Particles
 void declare_particles(ParameterHandler& prm) {
-  prm.declare_entry("radius", "0.00125", Anything(), "Cylinder radius a [m]");
-  prm.declare_entry("susceptibility", "1", Anything(),
+  const ParticleSettings defaults;
+  prm.declare_entry("radius", default_text(defaults.radius), quantity_with_unit,
+                    "Cylinder radius a [m]");
+  prm.declare_entry("susceptibility", "1", structured_text,
                     "Magnetic susceptibility chi = mu/mu0 - 1 (one value, or one per cylinder)");
-  prm.declare_entry("centers", "", Anything(),
+  prm.declare_entry("centers", "", structured_text,
                     "Cylinder centres \"x1,y1; x2,y2; ...\" [m]; empty: no cylinders");
-  prm.declare_entry("chain cylinders", "0", Anything(),
+  prm.declare_entry("chain cylinders", "0", Integer(0),
                     "If > 0 and centers is empty: a vertical chain of this many cylinders, "
                     "centred at chain centre, surface gaps of chain gap particle spacings");
-  prm.declare_entry("chain gap", "1", Anything(),
+  prm.declare_entry("chain gap", "1", spacings_or_length_text,
                     "Initial gap between chain neighbours: a plain number is in particle "
                     "spacings dp (paper: 1 at a/dp = 18.75), or a length (e.g. 0.0667 mm)");
-  prm.declare_entry("chain centre", "", Anything(),
+  prm.declare_entry("chain centre", "", structured_text,
                     "\"x, y\" centre of the generated chain [m]; empty = (L/2, H/2)");
-  prm.declare_entry("density", "0", Anything(),
+  prm.declare_entry("density", default_text(defaults.density), quantity_with_unit,
                     "Cylinder density rho_s [kg/m^3]; 0 = neutrally buoyant (the fluid's)");
-  prm.declare_entry("fixed", "false", dealii::Patterns::Bool(),
+  prm.declare_entry("fixed", default_text(defaults.fixed), Bool(),
                     "Hold the cylinders at rest (fixed obstacles) instead of Newton-Euler");
-  prm.declare_entry("hold centres", "false", dealii::Patterns::Bool(),
+  prm.declare_entry("hold centres", default_text(defaults.hold_centres), Bool(),
                     "Hold the cylinders' centres at rest and let them turn as their torques "
                     "make them: the torque-free flow of the Stokes references (verify "
                     "stokes-chain)");
-  prm.declare_entry("angular velocity", "0", Anything(),
+  prm.declare_entry("angular velocity", default_text(defaults.angular_velocity), quantity_with_unit,
                     "Fixed cylinders only: turn them at this constant rate [rad/s], "
                     "counter-clockwise > 0 (e.g. to measure the rotational resistance)");
 }
@@ -269,7 +281,7 @@ void parse_particles(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   scene.particles.susceptibility =
       parse_list(prm.get("susceptibility"), "Particles/susceptibility");
   scene.particles.density = quantity(prm, "Particles", "density", Dimension::density);
-  given.chain_cylinders = quantity(prm, "Particles", "chain cylinders", Dimension::dimensionless);
+  given.chain_cylinders = static_cast<int>(prm.get_integer("chain cylinders"));
   given.chain_gap = spacings_or_length(prm, "Particles", "chain gap");
   given.chain_centre = prm.get("chain centre");
   scene.particles.fixed = prm.get_bool("fixed");
@@ -283,16 +295,17 @@ void parse_particles(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
 
 // ---- Contact
 void declare_contact(ParameterHandler& prm) {
-  prm.declare_entry("range", "1", Anything(),
+  const ContactSettings defaults;
+  prm.declare_entry("range", default_text(defaults.range_in_spacings), spacings_or_length_text,
                     "Range zeta of the short-range repulsion, F = F_c (1 - gap/zeta)^2 for gap "
                     "< zeta (sph/contact_force.h): a plain number is in particle spacings dp, "
                     "or a length (e.g. 0.0667 mm)");
-  prm.declare_entry("strength", "100", Anything(),
+  prm.declare_entry("strength", default_text(defaults.strength), Double(0),
                     "F_c / (eta0 gdot0 a max(1, 1/Mn)): the repulsion at contact in units of "
                     "the largest of the viscous and magnetic force scales");
-  prm.declare_entry("walls", "true", dealii::Patterns::Bool(),
+  prm.declare_entry("walls", default_text(defaults.walls), Bool(),
                     "Also repel cylinders from the channel walls");
-  prm.declare_entry("implicit", "false", dealii::Patterns::Bool(),
+  prm.declare_entry("implicit", default_text(defaults.implicit), Bool(),
                     "Linearise the repulsion in a backward-Euler body update "
                     "(sph/contact_force.h, add_contact_resistance): no contact limit "
                     "0.2 sqrt(m/2k) on the time step; the contact's oscillation is damped");
@@ -300,24 +313,26 @@ void declare_contact(ParameterHandler& prm) {
 
 void parse_contact(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   given.contact_range = spacings_or_length(prm, "Contact", "range");
-  scene.contact.strength = quantity(prm, "Contact", "strength", Dimension::dimensionless);
+  scene.contact.strength = prm.get_double("strength");
   scene.contact.walls = prm.get_bool("walls");
   scene.contact.implicit = prm.get_bool("implicit");
 }
 
 // ---- Lubrication
 void declare_lubrication(ParameterHandler& prm) {
-  prm.declare_entry("cutoff", "0", Anything(),
+  const LubricationSettings defaults;
+  prm.declare_entry("cutoff", default_text(defaults.cutoff_in_spacings), spacings_or_length_text,
                     "Cut-off gap h_c of the sub-grid lubrication film (sph/lubrication_force.h): "
                     "below h_c the Reynolds film resistance c(h) - c(h_c) is added between "
                     "cylinders (squeeze, sliding, rolling), a gap the SPH cannot resolve since "
                     "no fluid particle fits in it. A plain number is in particle spacings dp "
                     "(1: the film starts where the gap holds less than one particle), or a "
                     "length; 0 switches the film off");
-  prm.declare_entry("minimum gap", "0.01", Anything(),
+  prm.declare_entry("minimum gap", default_text(defaults.minimum_gap_in_spacings),
+                    spacings_or_length_text,
                     "Gap h_min below which the film coefficients stop growing (surface "
                     "roughness): a plain number in particle spacings dp, or a length");
-  prm.declare_entry("walls", "true", dealii::Patterns::Bool(),
+  prm.declare_entry("walls", default_text(defaults.walls), Bool(),
                     "Also a film between cylinders and the channel walls");
 }
 
@@ -333,16 +348,18 @@ void declare_magnetics(ParameterHandler& prm) {
       "solver", "none", Selection("fe|sph|none"),
       "fe: deal.II finite elements (default for magnetic cases); sph: the paper's SPH "
       "solver; none: no magnetic forces");
-  prm.declare_entry("applied field", "0", Anything(),
+  const MagneticSettings defaults;
+  prm.declare_entry("applied field", default_text(defaults.applied_field), quantity_with_unit,
                     "Uniform applied field H0 along y [A/m]. While Mason number is not 0, "
                     "Mn decides H0, and a --set of the field is an error: --set "
                     "\"Magnetics/Mason number=0\" as well");
-  prm.declare_entry("vacuum permeability", "4e-7 pi", Anything(), "mu0 [H/m]");
-  prm.declare_entry("Mason number", "0", Anything(),
+  // The text of defaults.vacuum_permeability (tests/input/test_scene.cpp checks they agree).
+  prm.declare_entry("vacuum permeability", "4e-7 pi", quantity_with_unit, "mu0 [H/m]");
+  prm.declare_entry("Mason number", default_text(defaults.mason_number), number_or_word,
                     "If > 0: Mn = gdot0 eta0 / (mu0 bhat^2 H0^2) sets H0 (eq. 8); inf: no field");
-  prm.declare_entry("wall condition", "dirichlet", Selection("dirichlet"),
+  prm.declare_entry("wall condition", defaults.wall_condition, Selection("dirichlet"),
                     "Channel walls: phi = 0 at y = 0 and phi = H0 H at y = H");
-  prm.declare_entry("re-solve distance", "0.005", Anything(),
+  prm.declare_entry("re-solve distance", default_text(defaults.resolve_distance), Double(0),
                     "Coupled runs: re-solve the field when a cylinder centre has moved this "
                     "fraction of the radius since the last solve; the forces are held between");
   prm.declare_entry("SPH formulation", "paper", Selection("paper|interface"),
@@ -372,8 +389,7 @@ void parse_magnetics(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/
       infinite_mason ? std::numeric_limits<double>::infinity()
                      : quantity(prm, "Magnetics", "Mason number", Dimension::dimensionless);
   scene.magnetics.wall_condition = prm.get("wall condition");
-  scene.magnetics.resolve_distance =
-      quantity(prm, "Magnetics", "re-solve distance", Dimension::dimensionless);
+  scene.magnetics.resolve_distance = prm.get_double("re-solve distance");
   scene.magnetics.sph_formulation =
       prm.get("SPH formulation") == "interface" ? SPHMagneticFormulation::interface : SPHMagneticFormulation::paper;
   prm.enter_subsection("FE");
@@ -383,29 +399,32 @@ void parse_magnetics(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/
 
 // ---- SPH
 void declare_sph(ParameterHandler& prm) {
-  prm.declare_entry("particles per radius", "18.75", Anything(),
+  const SPHSettings defaults;
+  prm.declare_entry("particles per radius", default_text(defaults.particles_per_radius), Double(0),
                     "Resolution a/dp (the paper's converged value is 18.75). While particle "
                     "spacing is > 0, it decides dp, and a --set of this is an error: --set "
                     "\"SPH/particle spacing=0\" as well");
-  prm.declare_entry("particle spacing", "0", Anything(),
+  prm.declare_entry("particle spacing", default_text(defaults.particle_spacing), quantity_with_unit,
                     "Particle spacing dp [m]; 0 = radius / particles per radius");
-  prm.declare_entry("smoothing length factor", "1.3", Anything(), "h / dp");
+  prm.declare_entry("smoothing length factor", default_text(defaults.smoothing_length_factor),
+                    Double(1, 2), "h / dp");
   prm.declare_entry("kernel", "wendland c2", Selection("wendland c2|quintic spline"),
                     "Smoothing kernel (support 2h for Wendland C2, 3h for the quintic spline)");
-  prm.declare_entry("density variation", "0.01", Anything(),
+  prm.declare_entry("density variation", default_text(defaults.density_variation), Double(0, 0.1),
                     "Target relative density variation delta; sets the speed of sound. While "
                     "speed of sound is > 0, a --set of this is an error (it would be ignored)");
-  prm.declare_entry("speed of sound", "0", Anything(),
+  prm.declare_entry("speed of sound", default_text(defaults.speed_of_sound), quantity_with_unit,
                     "Artificial speed of sound c [m/s]; 0 = from Mach <= sqrt(delta) and the "
                     "viscous condition of Morris et al. (1997)");
-  prm.declare_entry("magnetic loads in speed of sound", "false", dealii::Patterns::Bool(),
+  prm.declare_entry("magnetic loads in speed of sound",
+                    default_text(defaults.magnetic_loads_in_speed_of_sound), Bool(),
                     "Automatic c: also Morris' body-force condition c^2 >= F a / delta with the "
                     "cylinders' largest initial magnetic force per mass. Off: those loads act "
                     "on the bodies, not the fluid, and in a chain the contact force balances "
                     "them; including them raised c 3.3 times at Mn = 0.016 and sigma* of the "
                     "held chain by 4 % (README, Table 1). summary.json reports the density "
                     "variation reached (density_variation_max)");
-  prm.declare_entry("background pressure", "auto", Anything(),
+  prm.declare_entry("background pressure", "auto", number_or_word,
                     "Background pressure as a fraction of rho0 c^2 (against tensile "
                     "instability), in the equation of state; auto = 0.05 with cylinders and "
                     "no transport velocity, else 0");
@@ -414,7 +433,7 @@ void declare_sph(ParameterHandler& prm) {
                     "with v + tau/2 b (tau: transport shift time), b the acceleration of a "
                     "background pressure that acts on "
                     "positions only; auto = on with cylinders");
-  prm.declare_entry("transport pressure", "1", Anything(),
+  prm.declare_entry("transport pressure", default_text(defaults.transport_pressure), Double(0, 10),
                     "Background pressure p_t of the transport velocity as a fraction of "
                     "rho0 c_flow^2, c_flow the speed of sound of the flow alone (without the "
                     "cylinders' magnetic loads; Adami et al. 2013 use p_t = rho0 c^2)");
@@ -424,8 +443,9 @@ void declare_sph(ParameterHandler& prm) {
                     "particles harder; explicit = the dt of the explicit viscous step (acoustic, "
                     "viscous and contact limits), so that a run with an implicit step keeps the "
                     "explicit run's particle ordering and steady state");
-  prm.declare_entry("CFL number", "0.25", Anything(), "dt <= CFL h / (c + |v|max)");
-  prm.declare_entry("viscous time step factor", "auto", Anything(),
+  prm.declare_entry("CFL number", default_text(defaults.cfl_number), Double(0, 1),
+                    "dt <= CFL h / (c + |v|max)");
+  prm.declare_entry("viscous time step factor", "auto", number_or_word,
                     "dt <= factor h^2 / nu; auto = 0.125, 0.0625 for free cylinders in a "
                     "magnetic field (gaps below dp stiffen the viscous coupling)");
   prm.declare_entry("viscous operator", "corrected morris", Selection("corrected morris|morris"),
@@ -439,7 +459,8 @@ void declare_sph(ParameterHandler& prm) {
                     "partitioned update their gap fluid rings); "
                     "both solve a linear system each step (BiCGSTAB) and take dt from the "
                     "acoustic CFL and contact limits only (sph/implicit_viscosity.h)");
-  prm.declare_entry("implicit viscous tolerance", "1e-8", Anything(),
+  prm.declare_entry("implicit viscous tolerance", default_text(defaults.implicit_viscous_tolerance),
+                    Double(0, 0.01),
                     "Relative residual |r|/|b| at which the implicit viscous solve stops");
   prm.declare_entry("implicit viscous preconditioner", "jacobi", Selection("jacobi|two-level"),
                     "Preconditioner of the implicit viscous BiCGSTAB: jacobi; two-level: Jacobi "
@@ -465,27 +486,26 @@ void declare_sph(ParameterHandler& prm) {
                     "incremental: the last step's pressure in the predictor, its increment "
                     "solved (Cummins & Rudman 1999); non-incremental: no pressure in the "
                     "predictor, the whole pressure solved each step (first order in time)");
-  prm.declare_entry("pressure tolerance", "1e-6", Anything(),
+  prm.declare_entry("pressure tolerance", default_text(defaults.projection_tolerance),
+                    Double(0, 0.01),
                     "Relative residual |r|/|b| at which the projection's pressure solve stops");
-  prm.declare_entry("pressure preconditioner", "jacobi",
+  prm.declare_entry("pressure preconditioner", defaults.projection_preconditioner,
                     Selection("jacobi|incomplete cholesky|two-level"),
                     "Preconditioner of the projection's conjugate gradients: jacobi; incomplete "
                     "cholesky (Eigen's factor of the Laplacian); two-level: Jacobi with a coarse "
                     "correction on aggregates of the fluid (sph/coarse_correction.h)");
-  prm.declare_entry("threads", "0", Anything(),
+  prm.declare_entry("threads", std::to_string(defaults.threads), Integer(0),
                     "Threads of the SPH loops (OpenMP) and of the FE solver's assembly and force "
                     "integrals (deal.II tasks); 0 = all cores");
 }
 
 void parse_sph(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
-  scene.sph.particles_per_radius =
-      quantity(prm, "SPH", "particles per radius", Dimension::dimensionless);
+  scene.sph.particles_per_radius = prm.get_double("particles per radius");
   scene.sph.particle_spacing = quantity(prm, "SPH", "particle spacing", Dimension::length);
-  scene.sph.smoothing_length_factor =
-      quantity(prm, "SPH", "smoothing length factor", Dimension::dimensionless);
+  scene.sph.smoothing_length_factor = prm.get_double("smoothing length factor");
   scene.sph.kernel = prm.get("kernel") == "quintic spline" ? sph::Kernel::quintic_spline
                                                            : sph::Kernel::wendland_c2;
-  scene.sph.density_variation = quantity(prm, "SPH", "density variation", Dimension::dimensionless);
+  scene.sph.density_variation = prm.get_double("density variation");
   scene.sph.speed_of_sound = quantity(prm, "SPH", "speed of sound", Dimension::velocity);
   scene.sph.magnetic_loads_in_speed_of_sound = prm.get_bool("magnetic loads in speed of sound");
   // auto: none for the plain channel (its lattice shears exactly); 0.05 rho c^2 with
@@ -493,14 +513,13 @@ void parse_sph(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   // instability; Morris et al. 1997 use a background pressure for flow past cylinders).
   given.automatic_background = prm.get("background pressure") == "auto";
   given.transport_choice = prm.get("transport velocity");
-  scene.sph.transport_pressure =
-      quantity(prm, "SPH", "transport pressure", Dimension::dimensionless);
+  scene.sph.transport_pressure = prm.get_double("transport pressure");
   scene.sph.transport_shift_explicit_step = prm.get("transport shift time") == "explicit";
   scene.sph.background_pressure =
       given.automatic_background
           ? -1.0
           : quantity(prm, "SPH", "background pressure", Dimension::dimensionless);
-  scene.sph.cfl_number = quantity(prm, "SPH", "CFL number", Dimension::dimensionless);
+  scene.sph.cfl_number = prm.get_double("CFL number");
   given.automatic_viscous_factor = prm.get("viscous time step factor") == "auto";
   scene.sph.viscous_time_step_factor =
       given.automatic_viscous_factor
@@ -510,78 +529,81 @@ void parse_sph(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   const std::string viscous_step = prm.get("viscous step");
   scene.sph.implicit_viscosity = viscous_step != "explicit";
   scene.sph.implicit_viscous_theta = viscous_step == "crank-nicolson" ? 0.5 : 1.0;
-  scene.sph.implicit_viscous_tolerance =
-      quantity(prm, "SPH", "implicit viscous tolerance", Dimension::dimensionless);
+  scene.sph.implicit_viscous_tolerance = prm.get_double("implicit viscous tolerance");
   scene.sph.implicit_viscous_two_level = prm.get("implicit viscous preconditioner") == "two-level";
   scene.sph.monolithic_body_coupling = prm.get("body coupling") == "monolithic";
   scene.sph.projection = prm.get("pressure step") == "projection";
-  scene.sph.projection_tolerance =
-      quantity(prm, "SPH", "pressure tolerance", Dimension::dimensionless);
+  scene.sph.projection_tolerance = prm.get_double("pressure tolerance");
   scene.sph.projection_preconditioner = prm.get("pressure preconditioner");
   scene.sph.projection_incremental = prm.get("pressure projection") == "incremental";
-  scene.sph.threads = static_cast<int>(quantity(prm, "SPH", "threads", Dimension::dimensionless));
+  scene.sph.threads = static_cast<int>(prm.get_integer("threads"));
 }
 
 // ---- Time
 void declare_time(ParameterHandler& prm) {
-  prm.declare_entry("periods", "3", Anything(),
+  const TimeSettings defaults;
+  prm.declare_entry("periods", default_text(defaults.periods), Double(0),
                     "SAOS: number of oscillation periods simulated. While end time is > 0, "
                     "a --set of this is an error (it would be ignored)");
-  prm.declare_entry("end strain", "5", Anything(),
+  prm.declare_entry("end strain", default_text(defaults.end_strain), Double(0),
                     "Steady shear: simulated strain gdot0 t. While end time is > 0, a --set "
                     "of this is an error (it would be ignored)");
-  prm.declare_entry("end time", "0", Anything(),
+  prm.declare_entry("end time", default_text(defaults.end_time), quantity_with_unit,
                     "End time [s]; overrides periods/end strain if > 0");
-  prm.declare_entry("max steps", "0", Anything(), "Stop after this many steps; 0 = no limit");
+  prm.declare_entry("max steps", std::to_string(defaults.max_steps), Integer(0),
+                    "Stop after this many steps; 0 = no limit");
 }
 
 void parse_time(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
-  scene.time.periods = quantity(prm, "Time", "periods", Dimension::dimensionless);
-  scene.time.end_strain = quantity(prm, "Time", "end strain", Dimension::dimensionless);
+  scene.time.periods = prm.get_double("periods");
+  scene.time.end_strain = prm.get_double("end strain");
   scene.time.end_time = quantity(prm, "Time", "end time", Dimension::time);
-  scene.time.max_steps =
-      static_cast<long>(quantity(prm, "Time", "max steps", Dimension::dimensionless));
+  scene.time.max_steps = prm.get_integer("max steps");
 }
 
 // ---- Rheology
 void declare_rheology(ParameterHandler& prm) {
+  const RheologySettings defaults;
   prm.declare_entry(
-      "analysis periods", "1", Anything(),
+      "analysis periods", default_text(defaults.analysis_periods), Double(0),
       "SAOS: harmonic analysis over the last K periods (K whole: exact orthogonality)");
-  prm.declare_entry("steady window strain", "0.5", Anything(),
+  prm.declare_entry("steady window strain", default_text(defaults.steady_window_strain), Double(0),
                     "Steady: sigma* is averaged over windows of this strain");
-  prm.declare_entry("steady tolerance", "1e-3", Anything(),
+  prm.declare_entry("steady tolerance", default_text(defaults.steady_tolerance), Double(0),
                     "Steady: stop when two successive window averages differ by less than this");
 }
 
 void parse_rheology(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
-  scene.rheology.analysis_periods =
-      quantity(prm, "Rheology", "analysis periods", Dimension::dimensionless);
-  scene.rheology.steady_window_strain =
-      quantity(prm, "Rheology", "steady window strain", Dimension::dimensionless);
-  scene.rheology.steady_tolerance =
-      quantity(prm, "Rheology", "steady tolerance", Dimension::dimensionless);
+  scene.rheology.analysis_periods = prm.get_double("analysis periods");
+  scene.rheology.steady_window_strain = prm.get_double("steady window strain");
+  scene.rheology.steady_tolerance = prm.get_double("steady tolerance");
 }
 
 // ---- Output
 void declare_output(ParameterHandler& prm) {
-  prm.declare_entry("directory", "", Anything(), "Output directory; empty = output/<case name>");
-  prm.declare_entry("snapshot interval", "0", Anything(),
+  const OutputSettings defaults;
+  prm.declare_entry("directory", defaults.directory, structured_text,
+                    "Output directory; empty = output/<case name>");
+  prm.declare_entry("snapshot interval", default_text(defaults.snapshot_interval),
+                    quantity_with_unit,
                     "Time between particle snapshots (HDF5 + XDMF) [s]; 0 = first and last only");
-  prm.declare_entry("stress samples per period", "400", Anything(),
+  prm.declare_entry("stress samples per period", std::to_string(defaults.stress_samples_per_period),
+                    Integer(8),
                     "Rows of stress.csv per oscillation period (steady: per unit strain)");
-  prm.declare_entry("checkpoint interval", "600 s", Anything(),
+  // The text of defaults.checkpoint_interval (tests/input/test_scene.cpp checks they agree).
+  prm.declare_entry("checkpoint interval", "600 s", quantity_with_unit,
                     "Wall time between checkpoints (DIR/checkpoint.h5, for --resume DIR); 0 = "
                     "none");
-  prm.declare_entry("progress interval", "0", Anything(),
+  prm.declare_entry("progress interval", default_text(defaults.progress_interval),
+                    quantity_with_unit,
                     "Wall seconds between progress lines; 0 = 1 s on a terminal, 30 s otherwise");
 }
 
 void parse_output(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
   scene.output.directory = prm.get("directory");
   scene.output.snapshot_interval = quantity(prm, "Output", "snapshot interval", Dimension::time);
-  scene.output.stress_samples_per_period = static_cast<int>(
-      quantity(prm, "Output", "stress samples per period", Dimension::dimensionless));
+  scene.output.stress_samples_per_period =
+      static_cast<int>(prm.get_integer("stress samples per period"));
   scene.output.progress_interval = quantity(prm, "Output", "progress interval", Dimension::time);
   scene.output.checkpoint_interval =
       quantity(prm, "Output", "checkpoint interval", Dimension::time);
@@ -604,14 +626,10 @@ const SceneSection scene_sections[] = {
 // A case may be given by its dimensionless numbers: Re fixes the density (the paper changes
 // Re through rho).
 void resolve_density(Scene& scene, const GivenInputs& given) {
-  if (given.reynolds < 0)
-    throw InputError("Fluid/Reynolds number must be >= 0 (0 = use Fluid/density)");
   if (given.reynolds > 0 && scene.fluid.viscosity <= 0)
     throw InputError("Fluid/viscosity must be > 0 Pa s");
   if (given.reynolds > 0 && scene.flow.shear_rate_amplitude <= 0)
     throw InputError("Flow/shear rate amplitude must be > 0 1/s");
-  if (given.particle_reynolds < 0)
-    throw InputError("Fluid/particle Reynolds number must be >= 0 (0 = use Fluid/density)");
   if (given.particle_reynolds > 0 && given.reynolds > 0)
     throw InputError("Fluid/particle Reynolds number: give either it or Fluid/Reynolds number");
   if (given.particle_reynolds > 0)
@@ -636,8 +654,6 @@ void resolve_spacings(Scene& scene, const GivenInputs& given) {
 
 // A generated vertical chain (the paper's initial state): gaps of chain gap x dp.
 void generate_chain(Scene& scene, const GivenInputs& given) {
-  if (given.chain_cylinders != std::floor(given.chain_cylinders) || given.chain_cylinders < 0)
-    throw InputError("Particles/chain cylinders must be a whole number >= 0");
   if (given.chain_cylinders == 0)
     return;
   if (!scene.particles.centers.empty())
@@ -652,7 +668,7 @@ void generate_chain(Scene& scene, const GivenInputs& given) {
     cx = c[0][0];
     cy = c[0][1];
   }
-  const int n = static_cast<int>(given.chain_cylinders);
+  const int n = given.chain_cylinders;
   const double gap = given.chain_gap.second ? given.chain_gap.first * scene.particle_spacing()
                                             : given.chain_gap.first;
   const double pitch = 2.0 * scene.particles.radius + gap;

@@ -1,6 +1,7 @@
 // A scene: everything one run needs, read from a deal.II ParameterHandler .prm file
 // (plus --set overrides), validated, in SI units. Dimensionless numbers are derived
-// here (Re, Re_p, Mn, ...) so that every command prints the same values.
+// here (Re, Re_p, Mn, ...) so that every command prints the same values. The settings'
+// member initialisers are the defaults: scene.cpp declares its entries from them.
 #pragma once
 
 #include "fem/physical_constants.h"

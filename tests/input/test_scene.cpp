@@ -1,3 +1,4 @@
+#include "src/input/parameter_text.h"
 #include "src/input/scene.h"
 #include "src/input/units.h"
 #include "src/run/channel_flow.h"
@@ -152,4 +153,84 @@ TEST(Scene, BadInputNamesTheParameter) {
             std::string::npos);
   // Every message is one line.
   EXPECT_EQ(error_of("subsection Fluid\n set viscosty = 1\nend\n").find('\n'), std::string::npos);
+}
+
+TEST(Scene, ANonNumberForATypedEntryIsAOneLineErrorNamingIt) {
+  // --set names the section and the entry; a file names the entry and its line.
+  const std::string set = error_of("", {"SPH/CFL number=fast"});
+  EXPECT_NE(set.find("SPH/CFL number"), std::string::npos) << set;
+  EXPECT_NE(set.find("fast"), std::string::npos) << set;
+  EXPECT_EQ(set.find('\n'), std::string::npos) << set;
+  const std::string file = error_of("subsection SPH\n  set CFL number = fast\nend\n");
+  EXPECT_NE(file.find("CFL number"), std::string::npos) << file;
+  EXPECT_NE(file.find("Line <2>"), std::string::npos) << file;
+  EXPECT_EQ(file.find('\n'), std::string::npos) << file;
+  // Outside the pattern's bounds, or not a whole number where a count is asked for.
+  for (const std::string bad :
+       {"SPH/CFL number=2", "SPH/threads=1.5", "Time/max steps=-1", "Particles/chain cylinders=two",
+        "Magnetics/FE/degree=7", "Contact/walls=maybe"}) {
+    const std::string parameter = bad.substr(0, bad.find('='));
+    EXPECT_NE(error_of("", {bad}).find(parameter), std::string::npos) << bad;
+  }
+}
+
+TEST(Scene, DeclaredDefaultsAreTheSettingsDefaults) {
+  // Most defaults are declared from the settings structs; this covers the ones written as
+  // text ("2 pi", "4e-7 pi", "600 s", the selections) and the derived ones.
+  const Scene read = read_scene_from_string("");
+  const Scene built;
+  EXPECT_EQ(read.domain.type, built.domain.type);
+  EXPECT_EQ(read.domain.length, built.domain.length);
+  EXPECT_EQ(read.domain.height, built.domain.height);
+  EXPECT_EQ(read.fluid.density, built.fluid.density);
+  EXPECT_EQ(read.fluid.viscosity, built.fluid.viscosity);
+  EXPECT_EQ(read.flow.mode, built.flow.mode);
+  EXPECT_EQ(read.flow.shear_rate_amplitude, built.flow.shear_rate_amplitude);
+  EXPECT_EQ(read.flow.angular_frequency, built.flow.angular_frequency);
+  EXPECT_EQ(read.flow.initial_velocity, built.flow.initial_velocity);
+  EXPECT_EQ(read.flow.body_force, built.flow.body_force);
+  EXPECT_EQ(read.particles.radius, built.particles.radius);
+  EXPECT_EQ(read.particles.density, built.particles.density);
+  EXPECT_EQ(read.contact.range_in_spacings, built.contact.range_in_spacings);
+  EXPECT_EQ(read.lubrication.minimum_gap_in_spacings, built.lubrication.minimum_gap_in_spacings);
+  EXPECT_EQ(read.magnetics.solver, built.magnetics.solver);
+  EXPECT_EQ(read.magnetics.vacuum_permeability, built.magnetics.vacuum_permeability);
+  EXPECT_EQ(read.magnetics.wall_condition, built.magnetics.wall_condition);
+  EXPECT_EQ(read.magnetics.resolve_distance, built.magnetics.resolve_distance);
+  EXPECT_EQ(read.magnetics.sph_formulation, built.magnetics.sph_formulation);
+  const SPHSettings& s = read.sph;
+  EXPECT_EQ(s.particles_per_radius, built.sph.particles_per_radius);
+  EXPECT_EQ(s.kernel, built.sph.kernel);
+  EXPECT_EQ(s.background_pressure, built.sph.background_pressure);
+  EXPECT_EQ(s.transport_velocity, built.sph.transport_velocity);
+  EXPECT_EQ(s.transport_shift_explicit_step, built.sph.transport_shift_explicit_step);
+  EXPECT_EQ(s.viscous_time_step_factor, built.sph.viscous_time_step_factor);
+  EXPECT_EQ(s.corrected_viscosity, built.sph.corrected_viscosity);
+  EXPECT_EQ(s.viscous_step(), built.sph.viscous_step());
+  EXPECT_EQ(s.implicit_viscous_two_level, built.sph.implicit_viscous_two_level);
+  EXPECT_EQ(s.monolithic_body_coupling, built.sph.monolithic_body_coupling);
+  EXPECT_EQ(s.projection, built.sph.projection);
+  EXPECT_EQ(s.projection_preconditioner, built.sph.projection_preconditioner);
+  EXPECT_EQ(s.projection_incremental, built.sph.projection_incremental);
+  EXPECT_EQ(read.time.periods, built.time.periods);
+  EXPECT_EQ(read.rheology.steady_tolerance, built.rheology.steady_tolerance);
+  EXPECT_EQ(read.output.checkpoint_interval, built.output.checkpoint_interval);
+  EXPECT_EQ(read.fe.degree, built.fe.degree);
+  EXPECT_EQ(read.fe.linear_solver, built.fe.linear_solver);
+  EXPECT_EQ(read.fe.free_space_boundary, built.fe.free_space_boundary);
+  EXPECT_EQ(read.fe.force_formula, built.fe.force_formula);
+  EXPECT_EQ(read.fe.solver_tolerance, built.fe.solver_tolerance);
+}
+
+TEST(Scene, DefaultTextIsHowACaseFileWritesTheNumber) {
+  EXPECT_EQ(default_text(0.25), "0.25");
+  EXPECT_EQ(default_text(18.75), "18.75");
+  EXPECT_EQ(default_text(1000.0), "1000");
+  EXPECT_EQ(default_text(0.0), "0");
+  EXPECT_EQ(default_text(0.00125), "0.00125");
+  EXPECT_EQ(default_text(0.005), "0.005");
+  EXPECT_EQ(default_text(0.01), "0.01");
+  EXPECT_EQ(default_text(1e-3), "1e-3");
+  EXPECT_EQ(default_text(1e-10), "1e-10");
+  EXPECT_EQ(default_text(true), "true");
 }

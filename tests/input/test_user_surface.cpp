@@ -1,5 +1,7 @@
-// The user surface: conflicting settings refused naming both, the resource guard before
-// allocation, an unwritable --output, and the progress lines of the verification runner.
+// The user surface: conflicting settings refused naming both, a non-number for a typed entry,
+// every case and sweep in cases/ read, the resource guard before allocation, an unwritable
+// --output, and the progress lines of the verification runner.
+#include "src/cli/sweep_spec.h"
 #include "src/input/resources.h"
 #include "src/input/scene.h"
 #include "src/input/setting_conflicts.h"
@@ -114,6 +116,31 @@ TEST(SettingConflicts, CommandLineExitsWith2AndOneLine) {
   EXPECT_NE(outcome.output.find("Fluid/density"), std::string::npos) << outcome.output;
   EXPECT_NE(outcome.output.find("Fluid/Reynolds number"), std::string::npos) << outcome.output;
   EXPECT_EQ(std::count(outcome.output.begin(), outcome.output.end(), '\n'), 1) << outcome.output;
+}
+
+TEST(TypedParameters, ANonNumberOnTheCommandLineExitsWith2AndOneLine) {
+  const Outcome outcome = run("run " + newtonian + " --set \"SPH/CFL number=fast\"");
+  EXPECT_EQ(outcome.exit_code, 2) << outcome.output;
+  EXPECT_NE(outcome.output.find("SPH/CFL number"), std::string::npos) << outcome.output;
+  EXPECT_EQ(std::count(outcome.output.begin(), outcome.output.end(), '\n'), 1) << outcome.output;
+}
+
+TEST(TypedParameters, EveryCaseFileAndSweepCaseReads) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(cases_dir)) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() == ".prm") {
+      EXPECT_EQ(error_of(path, {}), "") << path;
+      ++files;
+    } else if (entry.path().extension() == ".sweep") {
+      EXPECT_NO_THROW({
+        const SweepSpec spec = read_sweep(path);
+        validate_sweep(spec, expand_sweep(spec));
+      }) << path;
+      ++files;
+    }
+  }
+  EXPECT_GT(files, 10);
 }
 
 TEST(ResourceGuard, TheEstimatedParticleCountIsTheLatticeBuilt) {
