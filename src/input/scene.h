@@ -48,7 +48,7 @@ struct FlowSettings {
   double body_force = 0.0;
 
   double wall_speed(double height) const { return 0.5 * shear_rate_amplitude * height; }
-  /// Centreline speed of the body-force-driven Poiseuille flow, |g| H^2 / (8 nu).
+  /// Centerline speed of the body-force-driven Poiseuille flow, |g| H^2 / (8 nu).
   double poiseuille_speed(double height, double kinematic_viscosity) const {
     return std::abs(body_force) * height * height / (8.0 * kinematic_viscosity);
   }
@@ -58,10 +58,10 @@ struct FlowSettings {
 struct ParticleSettings {
   double radius = 0.00125;                    // a [m]
   std::vector<double> susceptibility;         // chi per cylinder (one value broadcast)
-  std::vector<std::array<double, 2>> centers; // cylinder centres [m]
+  std::vector<std::array<double, 2>> centers; // cylinder centers [m]
   double density = 0.0;                       // rho_s [kg/m^3]; 0 = neutrally buoyant
   bool fixed = false;                         // held in place (fixed obstacles)
-  bool hold_centres = false;                  // centres held, rotation free (torque-free)
+  bool hold_centres = false;                  // centers held, rotation free (torque-free)
   double angular_velocity = 0.0; // fixed cylinders: prescribed rotation rate [1/s], ccw > 0
   std::size_t count() const { return centers.size(); }
 };
@@ -89,7 +89,7 @@ struct MagneticSettings {
   double vacuum_permeability = magchain::vacuum_permeability; // mu0 [H/m]
   double mason_number = 0.0;                // if > 0, H0 is derived from it (eq. 8)
   std::string wall_condition = "dirichlet"; // phi = 0 at y = 0, H0 H at y = H
-  double resolve_distance = 0.005;          // re-solve when a centre moved this fraction of a
+  double resolve_distance = 0.005;          // re-solve when a center moved this fraction of a
   SPHMagneticFormulation sph_formulation = SPHMagneticFormulation::paper;
 };
 
