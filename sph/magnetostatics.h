@@ -18,9 +18,8 @@
 // on the circle |r - c| = a + delta, delta = min(2 x kernel support, half the smallest gap to
 // another cylinder's surface or to a wall): with delta = 2 support the MLS stencils of the
 // ring points hold only fluid particles whose own gradient stencils (M2) reach no cylinder
-// particle. Closer rings see the one-sided stencils of the jagged lattice surface: for an
-// oblique pair (chi = 1, a/dp = 9, centres off the lattice) |F1 + F2| / |F1| was 8 % at
-// delta = 2.6 dp and 0.3 % at 4 dp. Trapezoidal rule on `ring_points` points (spectrally
+// particle (closer rings see the one-sided stencils of the jagged lattice surface, and the
+// pair's forces stop balancing). Trapezoidal rule on `ring_points` points (spectrally
 // accurate for a smooth periodic integrand). H on the circle is the linear moving-least-
 // squares fit (kernel weights) of the particle fields H_j of fluid particles only     (M4)
 // (region 0, not Dirichlet); it falls back to the Shepard average where the fit is singular.
@@ -28,10 +27,9 @@
 // the paper's chains at gap dp), the exterior field is taken on the surface |r - c| = a from
 // the linear MLS fit of the cylinder's own particle fields H_in and the interface conditions
 //   H_t,out = H_t,in,  H_n,out = beta H_n,in  (beta = 1 + chi),                       (M5)
-// and T(H_out) n is integrated on |r - c| = a. (M5) is worse than (M3) where (M3) fits (for a
-// pair at gap a it scatters by up to 2.5x with a/dp: the staircase surface is not |r - c| = a)
-// but far better in the chain (paper's N = 9 chain, chi = 1, a/dp = 18.75: 3 % against the
-// FE force on the end cylinder, where a ring at half the gap gave 180 %).
+// and T(H_out) n is integrated on |r - c| = a. (M5) is worse than (M3) where (M3) fits (the
+// staircase surface is not |r - c| = a) but better in narrow gaps, where a ring at half the
+// gap sees the one-sided stencils (docs/verification/sph-vs-fe.md).
 //
 // Interface formulation (MagnetostaticFormulation::interface), for gaps down to one spacing:
 // the flux of a pair uses the exact circles r = a instead of the lattice staircase. mu_ij is

@@ -151,8 +151,7 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
     // The weakly compressible run's dt (the same shift per unit time, so the same ordering),
     // but at most 0.25 rho h^2 / (p_t dt): the shift dt tau/2 b is an explicit diffusion of
     // the particle positions with coefficient tau p_t dt / rho, stable below about h^2 / 2
-    // (Lind et al. 2012). Measured on cases/free_cylinder_shear.prm at a/dp = 4 (held):
-    // 0.27 h^2 runs, 1.3 h^2 stops at step 16 (time step collapse).
+    // (Lind et al. 2012).
     const double weakly_compressible_step =
         time_step(!scene.sph.implicit_viscosity, !scene.contact.implicit);
     fluid.transport_shift_time =

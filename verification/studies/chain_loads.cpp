@@ -63,12 +63,26 @@ std::string centres_setting(const std::vector<std::array<double, 2>>& centres) {
   return s.str();
 }
 
-int run_chain_loads(const StudyOptions& options) {
-  const std::vector<LoadCase> cases = select_cases(load_cases(options.quick), options);
-  const double end_strain = options.quick ? 1.5 : 2;
-  const std::vector<std::string> common = {"Magnetics/Mason number=inf",
-                                           "Particles/chain cylinders=0",
-                                           "Time/end strain=" + ResultsTable::number(end_strain)};
+// The chain's configuration and its Stokes flows, fixed and torque-free.
+struct Reference {
+  reference::ChainChannel channel;
+  reference::StokesChainResult stokes;
+  unsigned int refinements = 0;
+  double gdot = 0;               // the scene's shear rate (the reference ran at 1 1/s) [1/s]
+  double axis_x = 0, axis_y = 0; // the chain's axis, up the chain
+
+  const reference::ChainFlow& flow(Mode m) const {
+    return m == Mode::held ? stokes.fixed : stokes.torque_free;
+  }
+  double largest_force(Mode m) const {
+    double largest = 0;
+    for (const auto& l : flow(m).cylinder_loads)
+      largest = std::max(largest, gdot * std::hypot(l.force_x.volume, l.force_y.volume));
+    return largest;
+  }
+};
+
+Reference solve_reference(bool quick) {
   const Scene base = read_scene("cases/table1_chain8.prm", {});
   const double a = base.particles.radius, H = base.domain.height, L = base.domain.length;
   // the scene's generated vertical chain: its surface gap (a/18.75 at every a/dp)
@@ -76,143 +90,165 @@ int run_chain_loads(const StudyOptions& options) {
   if (vertical.size() != 8)
     throw std::logic_error("chain-loads: cases/table1_chain8.prm has no chain of 8");
   const double gap = vertical[1][1] - vertical[0][1] - 2 * a;
-
-  reference::ChainChannel channel;
-  channel.radius = a;
-  channel.height = H;
-  channel.length = L;
-  channel.viscosity = base.fluid.viscosity;
+  Reference ref;
+  ref.channel.radius = a;
+  ref.channel.height = H;
+  ref.channel.length = L;
+  ref.channel.viscosity = base.fluid.viscosity;
   const double tilt = tilt_deg * M_PI / 180;
-  channel.centers = reference::vertical_chain_centers(8, a, gap, L, H, tilt);
-  reference::StokesChainOptions stokes_options;
-  stokes_options.stokes.degree = 2;
-  stokes_options.stokes.refinements = options.quick ? 1 : 2;
-  std::cerr << "chain-loads: Stokes flow on the held chain ...\n";
-  const reference::StokesChainResult stokes =
-      reference::solve_channel_chain(channel, stokes_options);
-  // Stokes flow is linear in the wall speed: the reference ran at gdot = 1.
-  const double gdot = base.flow.shear_rate_amplitude;
-  const double axis_x = std::sin(tilt), axis_y = std::cos(tilt);
-  auto reference_flow = [&](Mode m) -> const reference::ChainFlow& {
-    return m == Mode::held ? stokes.fixed : stokes.torque_free;
-  };
-  auto largest_force = [&](Mode m) {
-    double largest = 0;
-    for (const auto& l : reference_flow(m).cylinder_loads)
-      largest = std::max(largest, gdot * std::hypot(l.force_x.volume, l.force_y.volume));
-    return largest;
-  };
+  ref.channel.centers = reference::vertical_chain_centers(8, a, gap, L, H, tilt);
+  ref.axis_x = std::sin(tilt);
+  ref.axis_y = std::cos(tilt);
+  ref.gdot = base.flow.shear_rate_amplitude;
+  reference::StokesChainOptions options;
+  options.stokes.degree = 2;
+  options.stokes.refinements = ref.refinements = quick ? 1 : 2;
+  std::cerr << "chain-loads: Stokes flow on the chain ...\n";
+  ref.stokes = reference::solve_channel_chain(ref.channel, options);
+  return ref;
+}
 
-  ResultsTable table("chain-loads", {"mode",
-                                     "variant",
-                                     "a_over_dp",
-                                     "cylinder",
-                                     "Fx_sph",
-                                     "Fy_sph",
-                                     "T_sph",
-                                     "Fx_stokes",
-                                     "Fy_stokes",
-                                     "T_stokes",
-                                     "force_error_over_max",
-                                     "pull_sph",
-                                     "pull_stokes",
-                                     "rate_sph",
-                                     "rate_stokes",
-                                     "sigma_star_sph",
-                                     "sigma_star_stokes",
-                                     "steps",
-                                     "wall_time_s",
-                                     "quick"});
+// One SPH run of the chain, loads averaged over the last averaged_strain.
+RunResult run_case(const LoadCase& c, const Reference& ref, double end_strain) {
+  std::vector<std::string> overrides = time_integration(c.variant).overrides;
+  overrides.insert(overrides.end(),
+                   {"Magnetics/Mason number=inf", "Particles/chain cylinders=0",
+                    "Time/end strain=" + ResultsTable::number(end_strain),
+                    "Rheology/steady tolerance=1e-12", // the window is the last 0.5 strain
+                    c.mode == Mode::held ? "Particles/fixed=true" : "Particles/hold centres=true",
+                    "Particles/centers=" + centres_setting(ref.channel.centers),
+                    "SPH/particles per radius=" + ResultsTable::number(c.a_over_dp),
+                    "SPH/threads=1"});
+  const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
+  RunOptions run_options;
+  CaseTimeReport time_report(scene.end_time());
+  run_options.observers = {&time_report};
+  run_options.write_files = false;
+  run_options.print = false;
+  run_options.load_average_from = scene.end_time() * (1 - averaged_strain / end_strain);
+  return simulate(scene, run_options);
+}
+
+const std::vector<std::string> columns = {"mode",
+                                          "variant",
+                                          "a_over_dp",
+                                          "cylinder",
+                                          "Fx_sph",
+                                          "Fy_sph",
+                                          "T_sph",
+                                          "Fx_stokes",
+                                          "Fy_stokes",
+                                          "T_stokes",
+                                          "force_error_over_max",
+                                          "pull_sph",
+                                          "pull_sph_late",
+                                          "pull_stokes",
+                                          "rate_sph",
+                                          "rate_stokes",
+                                          "sigma_star_sph",
+                                          "sigma_star_stokes",
+                                          "steps",
+                                          "wall_time_s",
+                                          "quick"};
+
+// The case's row per cylinder; `worst` gets its largest force error.
+std::vector<std::vector<std::string>> case_rows(const LoadCase& c, const RunResult& r,
+                                                const Reference& ref, bool quick, double& worst) {
+  using N = ResultsTable;
+  const reference::ChainFlow& flow = ref.flow(c.mode);
+  const double gdot = ref.gdot;
+  auto pull = [&](double fx, double fy) { return N::number(fx * ref.axis_x + fy * ref.axis_y, 5); };
+  std::vector<std::vector<std::string>> rows;
+  worst = 0;
+  for (std::size_t i = 0; i < ref.channel.centers.size(); ++i) {
+    const auto& m = r.hydrodynamic_mean[i];
+    const auto& late = r.hydrodynamic_mean_late[i]; // the last half of the window
+    const auto& s = flow.cylinder_loads[i];
+    const double fx = gdot * s.force_x.volume, fy = gdot * s.force_y.volume;
+    const double error = std::hypot(m.force_x - fx, m.force_y - fy) / ref.largest_force(c.mode);
+    worst = std::max(worst, error);
+    // turning rates over -gdot/2, the rotation of unbounded shear (Stokes: at gdot = 1)
+    const double rate_sph = r.rotation_rate_mean.empty() ? 0.0 : r.rotation_rate_mean[i];
+    const double rate_stokes = c.mode == Mode::held ? 0.0 : flow.rotation_rates[i];
+    rows.push_back({mode_name(c.mode),
+                    c.variant,
+                    N::number(c.a_over_dp),
+                    std::to_string(i + 1),
+                    N::number(m.force_x, 5),
+                    N::number(m.force_y, 5),
+                    N::number(m.torque, 5),
+                    N::number(fx, 5),
+                    N::number(fy, 5),
+                    N::number(gdot * s.torque.volume, 5),
+                    N::number(error, 3),
+                    pull(m.force_x, m.force_y),
+                    pull(late.force_x, late.force_y),
+                    pull(fx, fy),
+                    N::number(rate_sph / (-0.5 * gdot), 4),
+                    N::number(rate_stokes / -0.5, 4),
+                    N::number(r.steady.sigma_star, 5),
+                    N::number(flow.sigma_star.volume, 5),
+                    std::to_string(r.steps),
+                    N::number(r.wall_time_s, 4),
+                    quick ? "1" : "0"});
+  }
+  return rows;
+}
+
+std::string study_notes(const Reference& ref, double end_strain) {
+  using N = ResultsTable;
+  return "cases/table1_chain8.prm with the chain straight, tilted " + N::number(tilt_deg) +
+         " deg from the vertical (top end towards +x), surface gaps a/18.75, no field; mode "
+         "held: no cylinder moves (Particles/fixed), turning: the centres held, the cylinders "
+         "turning freely (Particles/hold centres; Stokes: the torque-free flow), from the "
+         "linear-shear start to gdot t = " +
+         N::number(end_strain) +
+         " (no steady-state stop); SPH loads: the mean over every step of the last " +
+         N::number(averaged_strain) +
+         " strain [N/m, N m/m]. Stokes: Taylor-Hood Q2/Q1 on the fitted mesh with " +
+         std::to_string(ref.refinements) +
+         " global refinement(s) (verification/reference/stokes_chain.h, volume-form loads, "
+         "scaled to gdot = " +
+         N::number(ref.gdot) +
+         " 1/s). Variants as in verify time-to-solution (verification/time_integrations.h). "
+         "force_error_over_max: |F_sph - F_stokes| / max_k |F_stokes,k|. pull: the force along "
+         "the chain's axis, up the chain (pull_sph_late: its mean over the last half of the "
+         "window; a difference says the load still drifts). rate: the turning rate over "
+         "-gdot/2 (SPH: its mean over the same steps). Cylinder 1 is the lowest.";
+}
+
+int run_chain_loads(const StudyOptions& options) {
+  const std::vector<LoadCase> cases = select_cases(load_cases(options.quick), options);
+  const double end_strain = options.quick ? 1.5 : 2;
+  const Reference ref = solve_reference(options.quick);
+  ResultsTable table("chain-loads", columns);
   table.keep_other_cases({"mode", "variant", "a_over_dp", "cylinder"});
   std::vector<std::vector<std::vector<std::string>>> rows(cases.size());
   int failures = 0;
   const std::string command =
       std::string("./magchain verify chain-loads") + (options.quick ? " --quick" : "");
-  const std::string notes =
-      "cases/table1_chain8.prm with the chain straight, tilted " + ResultsTable::number(tilt_deg) +
-      " deg from the vertical (top end towards +x), surface gaps a/18.75, no field; mode held: "
-      "no cylinder moves (Particles/fixed), turning: the centres held, the cylinders turning "
-      "freely (Particles/hold centres; Stokes: the torque-free flow), "
-      "from the linear-shear start to gdot t = " +
-      ResultsTable::number(end_strain) + "; SPH loads: the mean over every step of the last " +
-      ResultsTable::number(averaged_strain) +
-      " strain [N/m, N m/m]. Stokes: Taylor-Hood Q2/Q1 on the fitted mesh with " +
-      std::to_string(stokes_options.stokes.refinements) +
-      " global refinement(s) (verification/reference/stokes_chain.h, volume-form loads, scaled "
-      "to gdot = " +
-      ResultsTable::number(gdot) +
-      " 1/s). Variants as in verify "
-      "time-to-solution (verification/time_integrations.h). force_error_over_max: |F_sph - "
-      "F_stokes| / max_k |F_stokes,k|. pull: the force along the chain's axis, up the chain. "
-      "rate: the turning rate over -gdot/2 (SPH: its mean over the same steps). "
-      "Cylinder 1 is the lowest.";
+  const std::string notes = study_notes(ref, end_strain);
   auto write = [&] {
     ResultsTable partial = table;
     for (const auto& block : rows)
       for (const auto& row : block)
         partial.add_row(row);
-    partial.write(options.results_directory, "Hydrodynamic loads on the held Table 1 chain",
-                  command, notes);
+    partial.write(options.results_directory,
+                  "Hydrodynamic loads on the Table 1 chain, held and turning", command, notes);
   };
   run_cases_in_parallel(
       cases.size(),
       [&](std::size_t k, std::mutex& mutex) {
         const LoadCase& c = cases[k];
-        std::vector<std::string> overrides = time_integration(c.variant).overrides;
-        overrides.insert(overrides.end(), common.begin(), common.end());
-        overrides.push_back(c.mode == Mode::held ? "Particles/fixed=true"
-                                                 : "Particles/hold centres=true");
-        overrides.push_back("Particles/centers=" + centres_setting(channel.centers));
-        overrides.push_back("SPH/particles per radius=" + ResultsTable::number(c.a_over_dp));
-        overrides.push_back("SPH/threads=1");
-        const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
-        RunOptions run_options;
-        CaseTimeReport time_report(scene.end_time());
-        run_options.observers = {&time_report};
-        run_options.write_files = false;
-        run_options.print = false;
-        run_options.load_average_from = scene.end_time() * (1 - averaged_strain / end_strain);
-        const RunResult r = simulate(scene, run_options);
+        const RunResult r = run_case(c, ref, end_strain);
         std::lock_guard<std::mutex> lock(mutex);
-        if (!r.completed || r.hydrodynamic_mean.size() != channel.centers.size()) {
+        if (!r.completed || r.hydrodynamic_mean.size() != ref.channel.centers.size()) {
           ++failures;
           std::cerr << "chain-loads: " << c.label() << " stopped: " << r.failure << "\n";
           return;
         }
-        const reference::ChainFlow& flow = reference_flow(c.mode);
         double worst = 0;
-        for (std::size_t i = 0; i < channel.centers.size(); ++i) {
-          const auto& m = r.hydrodynamic_mean[i];
-          const auto& s = flow.cylinder_loads[i];
-          const double fx = gdot * s.force_x.volume, fy = gdot * s.force_y.volume;
-          const double t = gdot * s.torque.volume;
-          const double error = std::hypot(m.force_x - fx, m.force_y - fy) / largest_force(c.mode);
-          // turning rates over -gdot/2 (the rotation of unbounded shear); SPH: the mean of the
-          // last 0.5 strain
-          const double rate_sph = r.rotation_rate_mean.empty() ? 0.0 : r.rotation_rate_mean[i];
-          const double rate_stokes = c.mode == Mode::held ? 0.0 : flow.rotation_rates[i];
-          worst = std::max(worst, error);
-          rows[k].push_back({mode_name(c.mode),
-                             c.variant,
-                             ResultsTable::number(c.a_over_dp),
-                             std::to_string(i + 1),
-                             ResultsTable::number(m.force_x, 5),
-                             ResultsTable::number(m.force_y, 5),
-                             ResultsTable::number(m.torque, 5),
-                             ResultsTable::number(fx, 5),
-                             ResultsTable::number(fy, 5),
-                             ResultsTable::number(t, 5),
-                             ResultsTable::number(error, 3),
-                             ResultsTable::number(m.force_x * axis_x + m.force_y * axis_y, 5),
-                             ResultsTable::number(fx * axis_x + fy * axis_y, 5),
-                             ResultsTable::number(rate_sph / (-0.5 * gdot), 4),
-                             ResultsTable::number(rate_stokes / -0.5, 4),
-                             ResultsTable::number(r.steady.sigma_star, 5),
-                             ResultsTable::number(flow.sigma_star.volume, 5),
-                             std::to_string(r.steps),
-                             ResultsTable::number(r.wall_time_s, 4),
-                             options.quick ? "1" : "0"});
-        }
+        rows[k] = case_rows(c, r, ref, options.quick, worst);
         std::cerr << "chain-loads: " << c.label() << ": largest force error " << worst
                   << " of the largest force, " << r.wall_time_s << " s\n";
         write();
@@ -223,11 +259,11 @@ int run_chain_loads(const StudyOptions& options) {
   return failures == 0 ? 0 : 1;
 }
 
-const StudyRegistration registration(
-    "chain-loads",
-    "Hydrodynamic loads on the held, tilted Table 1 chain: each SPH time integration against "
-    "Stokes flow",
-    run_chain_loads, /*selectable_cases=*/true);
+const StudyRegistration
+    registration("chain-loads",
+                 "Hydrodynamic loads on the tilted Table 1 chain, held and turning: each SPH time "
+                 "integration against Stokes flow",
+                 run_chain_loads, /*selectable_cases=*/true);
 
 } // namespace
 } // namespace magchain::verification
