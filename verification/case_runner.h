@@ -38,4 +38,14 @@ private:
   double end_time_;
 };
 
+/// A study's case run, from inside run_case: no files, no printing, and its simulated time in
+/// the progress lines (a CaseTimeReport after `options`' own observers).
+inline RunResult simulate_case(const Scene& scene, RunOptions options = {}) {
+  CaseTimeReport time_report(scene.end_time());
+  options.observers.push_back(&time_report);
+  options.write_files = false;
+  options.print = false;
+  return simulate(scene, options);
+}
+
 } // namespace magchain::verification

@@ -293,7 +293,7 @@ void CylinderCoupling::finish_load_averages() {
   for (auto& m : result_.hydrodynamic_mean_late)
     divide(m, late_steps_);
   for (double& omega : result_.rotation_rate_mean)
-    omega /= std::max(result_.hydrodynamic_mean_steps, 1L);
+    omega /= result_.hydrodynamic_mean_steps; // as the loads above
 }
 
 } // namespace magchain

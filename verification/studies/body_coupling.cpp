@@ -65,11 +65,7 @@ int run_body_coupling(const StudyOptions& options) {
       overrides.push_back("SPH/transport shift time=explicit");
     const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
     RunOptions run_options;
-    CaseTimeReport time_report(scene.end_time());
-    run_options.observers = {&time_report};
-    run_options.write_files = false;
-    run_options.print = false;
-    RunResult r = simulate(scene, run_options);
+    RunResult r = simulate_case(scene, run_options);
     std::lock_guard<std::mutex> lock(mutex);
     std::cerr << "body-coupling: Re_p = " << c.re_p << ", " << c.viscous_step << " ("
               << (c.monolithic ? "monolithic" : "partitioned") << "), CFL " << c.cfl << ": "

@@ -121,12 +121,8 @@ RunResult run_case(const LoadCase& c, const Reference& ref, double end_strain) {
                     "SPH/threads=1"});
   const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
   RunOptions run_options;
-  CaseTimeReport time_report(scene.end_time());
-  run_options.observers = {&time_report};
-  run_options.write_files = false;
-  run_options.print = false;
   run_options.load_average_from = scene.end_time() * (1 - averaged_strain / end_strain);
-  return simulate(scene, run_options);
+  return simulate_case(scene, run_options);
 }
 
 const std::vector<std::string> columns = {"mode",
@@ -168,7 +164,7 @@ std::vector<std::vector<std::string>> case_rows(const LoadCase& c, const RunResu
     const double error = std::hypot(m.force_x - fx, m.force_y - fy) / ref.largest_force(c.mode);
     worst = std::max(worst, error);
     // turning rates over -gdot/2, the rotation of unbounded shear (Stokes: at gdot = 1)
-    const double rate_sph = r.rotation_rate_mean.empty() ? 0.0 : r.rotation_rate_mean[i];
+    const double rate_sph = r.rotation_rate_mean[i];
     const double rate_stokes = c.mode == Mode::held ? 0.0 : flow.rotation_rates[i];
     rows.push_back({mode_name(c.mode),
                     c.variant,

@@ -42,14 +42,10 @@ int run_couette(const StudyOptions& options) {
                               "Rheology/steady window strain=0.2", "Rheology/steady tolerance=1e-9",
                               "SPH/threads=1"});
     RunOptions run_options;
-    CaseTimeReport time_report(scene.end_time());
-    run_options.observers = {&time_report};
-    run_options.write_files = false;
-    run_options.print = false;
     run_options.profile_times = profile_times;
     std::vector<std::vector<double>> profiles;
     run_options.profiles = &profiles;
-    const RunResult result = simulate(scene, run_options);
+    const RunResult result = simulate_case(scene, run_options);
     std::lock_guard<std::mutex> lock(mutex);
     if (!result.completed) {
       ++failures;

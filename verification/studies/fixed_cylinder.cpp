@@ -135,12 +135,8 @@ int run_fixed_cylinder(const StudyOptions& options) {
                      : c.flow == Flow::shear    ? scene.flow.wall_speed(H)
                                                 : std::abs(omega) * a;
     RunOptions run_options;
-    CaseTimeReport time_report(scene.end_time());
-    run_options.observers = {&time_report};
-    run_options.write_files = false;
-    run_options.print = false;
     run_options.load_average_from = 0.75 * scene.end_time();
-    const RunResult r = simulate(scene, run_options);
+    const RunResult r = simulate_case(scene, run_options);
     // Reference loads scaled from f = 1, gdot = 1, eta = 1 (Stokes flow is linear in them).
     const auto& ref = stokes.at(c.offset_over_a);
     const reference::StokesLoad& ref_load = c.flow == Flow::poiseuille ? ref.poiseuille : ref.shear;

@@ -135,11 +135,7 @@ int run_free_cylinder(const StudyOptions& options) {
          std::string("SPH/body coupling=") + (c.monolithic ? "monolithic" : "partitioned"),
          std::string("SPH/pressure step=") + (c.projection ? "projection" : "equation of state")});
     RunOptions run_options;
-    CaseTimeReport time_report(scene.end_time());
-    run_options.observers = {&time_report};
-    run_options.write_files = false;
-    run_options.print = false;
-    const RunResult r = simulate(scene, run_options);
+    const RunResult r = simulate_case(scene, run_options);
     std::lock_guard<std::mutex> lock(mutex);
     if (!r.completed || r.cylinders.empty()) {
       // Reported, not hidden: the row says where the run stopped.

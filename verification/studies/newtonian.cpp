@@ -99,11 +99,7 @@ int run_newtonian(const StudyOptions& options) {
          "SPH/threads=1", "SPH/viscous step=" + c.viscous_step.substr(0, plus),
          std::string("SPH/pressure step=") + (projection ? "projection" : "equation of state")});
     RunOptions run_options;
-    CaseTimeReport time_report(scene.end_time());
-    run_options.observers = {&time_report};
-    run_options.write_files = false;
-    run_options.print = false;
-    const RunResult result = simulate(scene, run_options);
+    const RunResult result = simulate_case(scene, run_options);
     const double rho = c.reynolds * eta / (gdot0 * H * H);
     const reference::NewtonianOscillatoryShear exact(rho, eta, H, 0.5 * gdot0 * H, omega);
     const double g_norm = result.rheology.modulus / (eta * omega);
