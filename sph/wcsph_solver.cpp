@@ -11,6 +11,22 @@
 
 namespace magchain::sph {
 
+namespace {
+
+// S = V sum_k W(|k|) over the square lattice of spacing sqrt(V): the kernel sum that
+// summation gives a particle of the initial lattice, so that rho = m sum_j W_ij / S = rho0 there.
+template <typename KernelType> double lattice_kernel_sum(const KernelType& kernel, double volume) {
+  const double spacing = std::sqrt(volume);
+  const int reach = static_cast<int>(std::ceil(kernel.support / spacing));
+  double sum = 0;
+  for (int k = -reach; k <= reach; ++k)
+    for (int l = -reach; l <= reach; ++l)
+      sum += kernel.value(spacing * std::sqrt(double(k * k + l * l)));
+  return volume * sum;
+}
+
+} // namespace
+
 WCSPHSolver::WCSPHSolver(ParticleArrays particles, const FluidModel& fluid,
                          const SolverGeometry& geometry, std::size_t boundary_bodies)
     : particles_(std::move(particles)), fluid_(fluid),
@@ -28,6 +44,16 @@ WCSPHSolver::WCSPHSolver(ParticleArrays particles, const FluidModel& fluid,
       throw std::invalid_argument("WCSPHSolver: boundary particle without a valid body");
   }
   scratch_.resize(particles_.size());
+  if (fluid.summation_density && fluid_count_ > 0) {
+    std::size_t first_fluid = 0;
+    while (!particles_.is_fluid(first_fluid))
+      ++first_fluid;
+    const double volume = particles_.volume[first_fluid];
+    const double h = geometry.smoothing_length;
+    lattice_kernel_sum_ = geometry.kernel == Kernel::wendland_c2
+                              ? lattice_kernel_sum(WendlandC2(h), volume)
+                              : lattice_kernel_sum(QuinticSpline(h), volume);
+  }
 }
 
 double WCSPHSolver::kernel_support() const {
@@ -76,6 +102,8 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
   // Predict the fluid state at t_n from the half-step state and last rates.
   const double half_dt = first_step_ ? 0.0 : 0.5 * last_dt_;
   const double rest_density = fluid_.rest_density;
+  const bool summation = fluid_.summation_density;
+  const double support_squared = kernel.support_squared;
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.is_fluid(i))
@@ -84,8 +112,18 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
     p.velocity_y[i] = p.vy[i] + half_dt * p.ay[i];
     p.viscous_vx[i] = p.velocity_x[i];
     p.viscous_vy[i] = p.velocity_y[i];
+    if (summation) { // rho^n from the positions x^n (FluidModel::summation_density)
+      double kernel_sum = kernel.value(0.0);
+      cells_.for_each_neighbour(p.x[i], p.y[i], cells_.cell_of_particle(i), support_squared,
+                                p.x.data(), p.y.data(), i,
+                                [&](std::size_t, double, double, double r2) {
+                                  kernel_sum += kernel.value(std::sqrt(r2));
+                                });
+      p.rho[i] = p.mass[i] * kernel_sum / lattice_kernel_sum_;
+    }
     // projection: rho0, and no pressure in the rates below (projection_step.h adds it)
-    p.density[i] = projection ? rest_density : p.rho[i] + half_dt * p.drho_dt[i];
+    p.density[i] =
+        projection ? rest_density : (summation ? p.rho[i] : p.rho[i] + half_dt * p.drho_dt[i]);
     p.pressure[i] = projection ? 0.0 : eos_.pressure(p.density[i]);
     p.current_volume[i] = p.mass[i] / p.density[i];
   }

@@ -45,6 +45,10 @@ struct FluidModel {
   double projection_density_relaxation = 0.05; // alpha of the density-invariance term
   bool projection_incremental = true;          // p^n in the predictor (else p solved whole)
   PressurePreconditioner projection_preconditioner = PressurePreconditioner::jacobi;
+  // Density by summation, rho_i = m_i sum_j W_ij / S over fluid and boundary particles, with
+  // S = V sum_lattice W of the square lattice of spacing sqrt(V) the run starts from, so that
+  // the rest state has rho0 (Adami, Hu & Adams 2013, eq. 4). Else the continuity equation.
+  bool summation_density = false;
 };
 
 struct SolverGeometry {
@@ -130,6 +134,7 @@ private:
   std::vector<BodyLoad> load_scratch_;
   FluidRateSummary rates_;
   std::size_t fluid_count_ = 0;
+  double lattice_kernel_sum_ = 1; // S of FluidModel::summation_density
   bool first_step_ = true;
   double last_dt_ = 0;
   double planned_dt_ = 0;

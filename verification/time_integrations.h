@@ -17,6 +17,7 @@ inline const std::vector<Integration>& time_integrations() {
   static const std::vector<Integration> list = {
       {"explicit", {"SPH/viscous step=explicit"}},
       {"implicit", {"SPH/viscous step=implicit"}},
+      {"implicit-summation", {"SPH/viscous step=implicit", "SPH/density=summation"}},
       {"crank-nicolson",
        {"SPH/viscous step=crank-nicolson", "SPH/body coupling=monolithic",
         "SPH/transport shift time=explicit"}},
@@ -30,7 +31,15 @@ inline const std::vector<Integration>& time_integrations() {
       {"projection-two-level",
        {"SPH/viscous step=crank-nicolson", "SPH/pressure step=projection",
         "SPH/body coupling=monolithic", "Contact/implicit=true",
-        "SPH/implicit viscous preconditioner=two-level", "SPH/pressure preconditioner=two-level"}}};
+        "SPH/implicit viscous preconditioner=two-level", "SPH/pressure preconditioner=two-level"}},
+      // projection-backward-euler without the density-invariance term, whose number density
+      // counts the turning cylinders' staircase particles, and with the sub-grid film below
+      // one spacing, the gaps that hold no fluid particle
+      {"projection-film",
+       {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
+        "Contact/implicit=true", "SPH/implicit viscous preconditioner=two-level",
+        "SPH/pressure preconditioner=two-level", "SPH/pressure density relaxation=0",
+        "Lubrication/cutoff=1"}}};
   return list;
 }
 

@@ -482,10 +482,24 @@ void declare_sph(ParameterHandler& prm) {
       "sound. Needs viscous step = implicit or crank-nicolson. The transport "
       "velocity's shift time tau is then the weakly compressible run's dt, capped for the "
       "stability of the shift (src/run/channel_flow.cpp)");
+  prm.declare_entry("density", "continuity", Selection("continuity|summation"),
+                    "Density of the equation of state: continuity: integrated from the "
+                    "continuity equation (paper eq. 2); summation: the kernel sum over the "
+                    "particles, rho_i = m_i sum_j W_ij / S, S that of the initial lattice "
+                    "(Adami, Hu & Adams 2013, with the transport velocity), so it cannot drift "
+                    "from the particles' arrangement. Only with pressure step = equation of "
+                    "state");
   prm.declare_entry("pressure projection", "incremental", Selection("incremental|non-incremental"),
                     "incremental: the last step's pressure in the predictor, its increment "
                     "solved (Cummins & Rudman 1999); non-incremental: no pressure in the "
                     "predictor, the whole pressure solved each step (first order in time)");
+  prm.declare_entry("pressure density relaxation",
+                    default_text(defaults.projection_density_relaxation), Double(0, 1),
+                    "Relaxation alpha of the projection's density-invariance term, the "
+                    "divergence alpha (n_i / n_0 - 1) / dt that the number density n_i = sum_j "
+                    "V_j W_ij (fluid and boundary particles) asks for against its lattice value "
+                    "n_0 (Asai et al. 2012; sph/projection_step.h); 0 = the divergence "
+                    "condition alone");
   prm.declare_entry("pressure tolerance", default_text(defaults.projection_tolerance),
                     Double(0, 0.01),
                     "Relative residual |r|/|b| at which the projection's pressure solve stops");
@@ -533,7 +547,9 @@ void parse_sph(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   scene.sph.implicit_viscous_two_level = prm.get("implicit viscous preconditioner") == "two-level";
   scene.sph.monolithic_body_coupling = prm.get("body coupling") == "monolithic";
   scene.sph.projection = prm.get("pressure step") == "projection";
+  scene.sph.summation_density = prm.get("density") == "summation";
   scene.sph.projection_tolerance = prm.get_double("pressure tolerance");
+  scene.sph.projection_density_relaxation = prm.get_double("pressure density relaxation");
   scene.sph.projection_preconditioner = prm.get("pressure preconditioner");
   scene.sph.projection_incremental = prm.get("pressure projection") == "incremental";
   scene.sph.threads = static_cast<int>(prm.get_integer("threads"));
@@ -930,6 +946,9 @@ void validate_scene(const Scene& scene) {
           "SPH/body coupling = monolithic needs SPH/viscous step = implicit or crank-nicolson");
   require(!s.projection || s.implicit_viscosity,
           "SPH/pressure step = projection needs SPH/viscous step = implicit or crank-nicolson");
+  require(!(s.projection && s.summation_density),
+          "SPH/density = summation needs SPH/pressure step = equation of state (the "
+          "projection's density is rho0)");
   require(s.projection_tolerance > 0 && s.projection_tolerance < 1e-2,
           "SPH/pressure tolerance must lie in (0, 0.01)");
   const double dp = scene.particle_spacing();

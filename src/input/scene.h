@@ -115,9 +115,11 @@ struct SPHSettings {
   bool implicit_viscous_two_level = false;  // its preconditioner: two-level (else Jacobi)
   bool monolithic_body_coupling = false;    // free cylinders' velocities solved with the fluid's
   bool projection = false;                  // SPH/pressure step = projection (projection_step.h)
+  bool summation_density = false;           // SPH/density = summation (wcsph_solver.h)
   double projection_tolerance = 1e-6;       // its conjugate gradients: |r| <= tolerance |b|
   std::string projection_preconditioner = "jacobi"; // jacobi|incomplete cholesky|two-level
   bool projection_incremental = true;               // SPH/pressure projection
+  double projection_density_relaxation = 0.05;      // alpha of the density-invariance term
   int threads = 0;                                  // 0 = all cores
   /// SPH/viscous step as written in the case file: explicit | implicit | crank-nicolson
   std::string viscous_step() const {

@@ -99,7 +99,9 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   fluid.implicit_viscous_tolerance = scene.sph.implicit_viscous_tolerance;
   fluid.implicit_viscous_two_level = scene.sph.implicit_viscous_two_level;
   fluid.projection = scene.sph.projection;
+  fluid.summation_density = scene.sph.summation_density;
   fluid.projection_tolerance = scene.sph.projection_tolerance;
+  fluid.projection_density_relaxation = scene.sph.projection_density_relaxation;
   fluid.projection_incremental = scene.sph.projection_incremental;
   fluid.projection_preconditioner = scene.sph.projection_preconditioner == "incomplete cholesky"
                                         ? sph::PressurePreconditioner::incomplete_cholesky

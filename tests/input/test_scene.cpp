@@ -140,6 +140,16 @@ TEST(Scene, BadInputNamesTheParameter) {
                           "SPH/pressure tolerance=0"})
                 .find("SPH/pressure tolerance"),
             std::string::npos);
+  // the summed density belongs to the equation of state; the projection's is rho0
+  EXPECT_EQ(error_of("", {"SPH/density=summation"}), "");
+  EXPECT_NE(error_of("", {"SPH/pressure step=projection", "SPH/viscous step=implicit",
+                          "SPH/density=summation"})
+                .find("SPH/density"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"SPH/pressure step=projection", "SPH/viscous step=implicit",
+                          "SPH/pressure density relaxation=2"})
+                .find("pressure density relaxation"),
+            std::string::npos);
   EXPECT_NE(error_of("", {"SPH/transport shift time=1 s"}).find("transport shift time"),
             std::string::npos);
   EXPECT_NE(

@@ -461,3 +461,64 @@ TEST(TransportVelocity, ShiftTimeSetsTheShiftWhateverTheStep) {
   EXPECT_NEAR(fixed_double / fixed, 1.0, 1e-9);     // not with a fixed tau
   EXPECT_NEAR(fixed / by_step, tau / dt, 1e-9);
 }
+
+TEST(SummationDensity, TheInitialLatticeHasTheRestDensity) {
+  // rho_i = m_i sum_j W_ij / S with S the square lattice's own sum: every fluid particle of
+  // the channel lattice, next to the walls too (their layers complete its support), has rho0.
+  for (const Kernel kernel : {Kernel::wendland_c2, Kernel::quintic_spline}) {
+    Box box = make_box(kernel == Kernel::wendland_c2 ? 3 : 4);
+    FluidModel fluid = resting_fluid(0);
+    fluid.summation_density = true;
+    SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing, kernel};
+    WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+    std::vector<RigidMotion> motions(2);
+    ASSERT_TRUE(solver.evaluate(motions).ok);
+    const ParticleArrays& p = solver.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.is_fluid(i))
+        ASSERT_NEAR(p.density[i], fluid.rest_density, 1e-10 * fluid.rest_density);
+  }
+}
+
+TEST(SummationDensity, TheFluidCompressesUnderGravityUntilTheWallsCarryItsWeight) {
+  // From the uniform lattice, gravity compresses the fluid until p = c^2 (rho - rho0) balances
+  // it: the summed density then grows downwards by rho0 g / c^2 per unit depth (hydrostatics),
+  // and the walls carry the weight.
+  Box box = make_box();
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 0.1; // damps the acoustic oscillation of the start
+  fluid.summation_density = true;
+  const double g = 0.1;
+  fluid.body_force_y = -g;
+  fluid.speed_of_sound = 10 * std::sqrt(g * box.height);
+  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                          Kernel::wendland_c2};
+  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  std::vector<RigidMotion> motions(2);
+  std::vector<RigidDisplacement> displacements(2);
+  const double dt = solver.stable_time_step(0.25, 0.125);
+  double weight_carried = 0;
+  const int steps = 3000, averaged = 1000;
+  for (int step = 0; step < steps; ++step) {
+    ASSERT_TRUE(solver.evaluate(motions).ok);
+    if (step >= steps - averaged)
+      weight_carried -=
+          (solver.body_loads()[0].force_y + solver.body_loads()[1].force_y) / averaged;
+    ASSERT_TRUE(solver.advance(dt, displacements, motions).ok);
+  }
+  const double weight = 1000 * g * box.length * box.height;
+  EXPECT_NEAR(weight_carried, weight, 0.01 * weight);
+  // the density gradient: a least-squares slope over the fluid away from the walls
+  const ParticleArrays& p = solver.particles();
+  double sy = 0, sr = 0, syy = 0, syr = 0, count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i) && p.y[i] > 0.2 * box.height && p.y[i] < 0.8 * box.height) {
+      sy += p.y[i], sr += p.density[i], syy += p.y[i] * p.y[i], syr += p.y[i] * p.density[i];
+      ++count;
+    }
+  const double slope = (count * syr - sy * sr) / (count * syy - sy * sy);
+  const double hydrostatic =
+      -fluid.rest_density * g / (fluid.speed_of_sound * fluid.speed_of_sound);
+  EXPECT_NEAR(slope, hydrostatic, 0.05 * std::abs(hydrostatic));
+}

@@ -46,8 +46,12 @@ struct LoadCase {
 
 std::vector<LoadCase> load_cases(bool quick) {
   std::vector<LoadCase> cases;
-  const std::vector<std::string> variants = {"implicit", "crank-nicolson",
-                                             "projection-backward-euler", "projection-two-level"};
+  const std::vector<std::string> variants = {"implicit",
+                                             "implicit-summation",
+                                             "crank-nicolson",
+                                             "projection-backward-euler",
+                                             "projection-two-level",
+                                             "projection-film"};
   for (Mode m : {Mode::held, Mode::turning})
     for (double r : quick ? std::vector<double>{6} : std::vector<double>{6, 9})
       for (const auto& v : variants)

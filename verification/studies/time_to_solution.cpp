@@ -98,6 +98,8 @@ int run_time_to_solution(const StudyOptions& options) {
       // state at a/dp = 6 only, where it comes apart (docs/limitations.md)
       if (integration.name == "projection-backward-euler" && (options.quick || r != 6))
         continue;
+      if (integration.name == "implicit-summation") // a density variant, for chain-loads
+        continue;
       cases.push_back({integration, r});
     }
   cases = select_cases(cases, options);
@@ -120,7 +122,10 @@ int run_time_to_solution(const StudyOptions& options) {
       "the monolithic bodies and the implicit contact, dt = 0.25 h/U, Jacobi-preconditioned "
       "solves; projection-backward-euler: the same with backward Euler and the two-level "
       "preconditioners (full study, a/dp = 6 only); projection-two-level, the "
-      "same with the coarse correction of sph/coarse_correction.h in both solves. Runs one "
+      "same with the coarse correction of sph/coarse_correction.h in both solves; "
+      "projection-film, projection-backward-euler without the density-invariance term (SPH/"
+      "pressure density relaxation = 0) and with the sub-grid film below one particle spacing "
+      "(Lubrication/cutoff = 1). Runs one "
       "after the other on 2 threads, on one machine. wall_s_per_strain: the run's wall time "
       "(set-up included) over the strain simulated. magnetic_share: the FE solves' share of "
       "the wall time. Quick rows (quick = 1) stop at gdot t = 0.1 (explicit from a/dp = 12.5: "
