@@ -36,44 +36,38 @@ bool ImplicitViscousStep::assemble(const ParticleArrays& p, const CellList& cell
     float* coefficients = &coefficient_[i * stride];
     std::uint32_t slots = 0;
     double sum = 0, doubled_sum = 0;
-    const std::uint32_t cell = cells.cell_of_particle(i);
-    const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
-    for (int k = 0; k < cells.neighbour_span_count(cell) && !overflow; ++k) {
-      const double xs = xi - spans[k].shift_x;
-      const std::uint32_t j_end = cells.span_end(spans[k]);
-      for (std::uint32_t j = cells.span_begin(spans[k]); j < j_end; ++j) {
-        const double dx = xs - x[j], dy = yi - y[j];
-        const double r2 = dx * dx + dy * dy;
-        const bool fluid_j = p.is_fluid(j);
-        if (j == i || !(r2 < support_squared) || !(fluid_i || fluid_j))
-          continue;
-        double c;
-        if (fluid_i) {
-          // the same pair coefficient as the explicit form (fluid_forces.cpp)
-          const double f = kernel.gradient_factor_branchless(std::sqrt(r2));
-          const double g = morris_factor(r2, f, regularisation);
-          const double correction = viscous_correction(corrected, kappa_i, kappa[j]);
-          c = -v_i * volume[j] * two_eta * g * correction;
-          c = static_cast<float>(c); // stored in single precision; sums use the stored value
-          if (!(c > 0))
-            continue;
-          sum += c;
-          doubled_sum += fluid_j ? c : 2.0 * c;
-        } else {
-          c = static_cast<float>(kernel.value(std::sqrt(r2))); // Shepard weight, normalised below
-          if (!(c > 0))
-            continue;
-          sum += c;
-        }
-        if (slots == stride) {
-          overflow = true;
-          break;
-        }
-        columns[slots] = j;
-        coefficients[slots] = c;
-        ++slots;
+    auto add_neighbour = [&](std::uint32_t j, double, double, double r2) {
+      const bool fluid_j = p.is_fluid(j);
+      if (!(fluid_i || fluid_j))
+        return;
+      double c;
+      if (fluid_i) {
+        // the same pair coefficient as the explicit form (fluid_forces.cpp)
+        const double f = kernel.gradient_factor_branchless(std::sqrt(r2));
+        const double g = morris_factor(r2, f, regularisation);
+        const double correction = viscous_correction(corrected, kappa_i, kappa[j]);
+        c = -v_i * volume[j] * two_eta * g * correction;
+        c = static_cast<float>(c); // stored in single precision; sums use the stored value
+        if (!(c > 0))
+          return;
+        sum += c;
+        doubled_sum += fluid_j ? c : 2.0 * c;
+      } else {
+        c = static_cast<float>(kernel.value(std::sqrt(r2))); // Shepard weight, normalised below
+        if (!(c > 0))
+          return;
+        sum += c;
       }
-    }
+      if (slots == stride) {
+        overflow = true;
+        return;
+      }
+      columns[slots] = j;
+      coefficients[slots] = c;
+      ++slots;
+    };
+    cells.for_each_neighbour(xi, yi, cells.cell_of_particle(i), support_squared, x, y, i,
+                             add_neighbour);
     count_[i] = slots;
     if (fluid_i) {
       row_sum_[i] = sum;

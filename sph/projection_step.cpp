@@ -263,62 +263,48 @@ void PressureProjection::gather_pairs(const ParticleArrays& p, const CellList& c
         // a boundary particle's Shepard weights beta_if = W_if / sum_f W_if over its fluid
         // neighbours, in laplacian_ (its pressure in the gradient, wall_boundary.h)
         double sum = 0;
-        const std::uint32_t cell = cells.cell_of_particle(i);
-        const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
-        for (int k = 0; k < cells.neighbour_span_count(cell) && !overflow; ++k) {
-          const double xs = x[i] - spans[k].shift_x;
-          const std::uint32_t j_end = cells.span_end(spans[k]);
-          for (std::uint32_t j = cells.span_begin(spans[k]); j < j_end; ++j) {
-            const double dx = xs - x[j], dy = y[i] - y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (!p.is_fluid(j) || !(r2 < kernel.support_squared))
-              continue;
-            if (slots == stride) {
-              overflow = true;
-              break;
-            }
-            const double w = kernel.value(std::sqrt(r2));
-            column_[i * stride + slots] = j;
-            laplacian_[i * stride + slots] = w;
-            sum += w;
-            ++slots;
+        auto add_fluid_neighbour = [&](std::uint32_t j, double, double, double r2) {
+          if (!p.is_fluid(j))
+            return;
+          if (slots == stride) {
+            overflow = true;
+            return;
           }
-        }
+          const double w = kernel.value(std::sqrt(r2));
+          column_[i * stride + slots] = j;
+          laplacian_[i * stride + slots] = w;
+          sum += w;
+          ++slots;
+        };
+        cells.for_each_neighbour(x[i], y[i], cells.cell_of_particle(i), kernel.support_squared, x,
+                                 y, i, add_fluid_neighbour);
         for (std::uint32_t s = 0; s < slots && sum > 0; ++s)
           laplacian_[i * stride + s] /= sum;
       } else {
         const double xi = x[i], yi = y[i], v_i = volume[i];
         const double kappa_i = corrected ? kappa[i] : 1.0;
         double number_density = v_i * kernel.value(0.0);
-        const std::uint32_t cell = cells.cell_of_particle(i);
-        const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
-        for (int k = 0; k < cells.neighbour_span_count(cell) && !overflow; ++k) {
-          const double xs = xi - spans[k].shift_x;
-          const std::uint32_t j_end = cells.span_end(spans[k]);
-          for (std::uint32_t j = cells.span_begin(spans[k]); j < j_end; ++j) {
-            const double dx = xs - x[j], dy = yi - y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (j == i || !(r2 < kernel.support_squared))
-              continue;
-            if (slots == stride) {
-              overflow = true;
-              break;
-            }
-            const double f = kernel.gradient_factor(std::sqrt(r2)); // grad_i W = r_ij f
-            number_density += volume[j] * kernel.value(std::sqrt(r2));
-            const std::size_t s = i * stride + slots;
-            column_[s] = j;
-            weight_x_[s] = volume[j] * f * dx;
-            weight_y_[s] = volume[j] * f * dy;
-            double c = 0;
-            if (p.is_fluid(j)) {
-              c = -v_i * volume[j] * 2.0 * morris_factor(r2, f, regularisation) *
-                  viscous_correction(corrected, kappa_i, kappa[j]);
-            }
-            laplacian_[s] = c;
-            ++slots;
+        auto add_neighbour = [&](std::uint32_t j, double dx, double dy, double r2) {
+          if (slots == stride) {
+            overflow = true;
+            return;
           }
-        }
+          const double f = kernel.gradient_factor(std::sqrt(r2)); // grad_i W = r_ij f
+          number_density += volume[j] * kernel.value(std::sqrt(r2));
+          const std::size_t s = i * stride + slots;
+          column_[s] = j;
+          weight_x_[s] = volume[j] * f * dx;
+          weight_y_[s] = volume[j] * f * dy;
+          double c = 0;
+          if (p.is_fluid(j)) {
+            c = -v_i * volume[j] * 2.0 * morris_factor(r2, f, regularisation) *
+                viscous_correction(corrected, kappa_i, kappa[j]);
+          }
+          laplacian_[s] = c;
+          ++slots;
+        };
+        cells.for_each_neighbour(xi, yi, cells.cell_of_particle(i), kernel.support_squared, x, y, i,
+                                 add_neighbour);
         number_density_[i] = number_density;
       }
       count_[i] = slots;
