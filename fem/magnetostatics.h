@@ -90,8 +90,10 @@ struct FEOptions {
   std::vector<std::pair<std::string, double>> gmsh_options;
 };
 
+/// The one 2D load of fem/: force [N/m] and torque about the cylinder centre [N m/m] per
+/// unit depth (src/magnetics converts it to sph::Load).
 struct Load {
-  double force_x = 0, force_y = 0, torque_z = 0;
+  double force_x = 0, force_y = 0, torque = 0;
 };
 
 struct CycleStats {

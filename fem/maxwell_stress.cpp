@@ -137,7 +137,7 @@ struct ForceCell {
 void add(Load& sum, const Load& part) {
   sum.force_x += part.force_x;
   sum.force_y += part.force_y;
-  sum.torque_z += part.torque_z;
+  sum.torque += part.torque;
 }
 } // namespace
 
@@ -193,7 +193,7 @@ ForceIntegrals maxwell_stress_forces(const dealii::Mapping<2>& mapping,
         const Tensor<1, 2> r = cutoff.offset(i, scratch.fe_face_values.quadrature_point(q));
         load.force_x += t[0];
         load.force_y += t[1];
-        load.torque_z += r[0] * t[1] - r[1] * t[0];
+        load.torque += r[0] * t[1] - r[1] * t[0];
       }
       copy.surface.emplace_back(i, load);
     }
@@ -224,7 +224,7 @@ ForceIntegrals maxwell_stress_forces(const dealii::Mapping<2>& mapping,
         Load& load = copy.volume[first + c].second;
         load.force_x += f[0];
         load.force_y += f[1];
-        load.torque_z += r[0] * t[1] - r[1] * t[0];
+        load.torque += r[0] * t[1] - r[1] * t[0];
       }
     }
   };

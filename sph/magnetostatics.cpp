@@ -41,7 +41,7 @@ void add_surface_stress(CylinderMaxwellLoad& load, double nx, double ny, double 
   const double tx = mu0 * (ox * hn - 0.5 * h2 * nx), ty = mu0 * (oy * hn - 0.5 * h2 * ny);
   load.force_x += tx * ds;
   load.force_y += ty * ds;
-  load.torque_z += radius * (nx * ty - ny * tx) * ds;
+  load.torque += radius * (nx * ty - ny * tx) * ds;
 }
 
 } // namespace
@@ -468,7 +468,7 @@ std::vector<CylinderMaxwellLoad> MagnetostaticSolver::cylinder_loads(
       const double ty = mu0 * (hy * hn - 0.5 * h2 * ny);
       load.force_x += tx * ds;
       load.force_y += ty * ds;
-      load.torque_z += ring * (nx * ty - ny * tx) * ds;
+      load.torque += ring * (nx * ty - ny * tx) * ds;
     }
   }
   return loads;

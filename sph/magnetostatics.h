@@ -49,6 +49,7 @@
 #pragma once
 
 #include "cell_list.h"
+#include "load.h"
 #include "wcsph_solver.h" // sph::Kernel
 
 #include <array>
@@ -103,11 +104,11 @@ struct MagnetostaticSolution {
   double assembly_time = 0, solve_time = 0, gradient_time = 0; // [s]
 };
 
-struct CylinderMaxwellLoad {
-  double force_x = 0, force_y = 0, torque_z = 0; // per unit depth
-  double ring_radius = 0;                        // a + delta of (M3), a for (M5, M7) [m]
-  bool from_interior = false;                    // (M5) or (M7) used (field from inside)
-  int harmonic_modes = 0;                        // M of (M7), 0 for (M3, M5)
+/// The Maxwell-stress load on a cylinder and how it was integrated.
+struct CylinderMaxwellLoad : Load {
+  double ring_radius = 0;     // a + delta of (M3), a for (M5, M7) [m]
+  bool from_interior = false; // (M5) or (M7) used (field from inside)
+  int harmonic_modes = 0;     // M of (M7), 0 for (M3, M5)
 };
 
 /// Solves (M1) and evaluates (M2) on a fixed particle set; then loads (M3, M4).

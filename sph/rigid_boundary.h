@@ -2,6 +2,8 @@
 // fluid exerts on it. Boundary particles move with the body: v = V + omega x (r - c).
 #pragma once
 
+#include "load.h"
+
 #include <cstdint>
 #include <vector>
 
@@ -21,9 +23,9 @@ struct RigidDisplacement {
   double dx = 0, dy = 0, rotation = 0;
 };
 
-/// Force [N/m] and torque about the body centre [N m/m] that the fluid exerts on a body.
-struct BodyLoad {
-  double force_x = 0, force_y = 0, torque = 0;
+/// The load the fluid exerts on a body, with the stiffness of its viscous part (summed in
+/// the same pair loop, so it travels with the load).
+struct BodyLoad : Load {
   // Sum over the fluid-body pairs of the viscous pair coefficient V_i V_j 2 eta |G_ij| c_ij
   // [N s/m^2]: the load changes by about -2 x this per unit change of the body velocity
   // within one step (the no-slip ghost velocity mirrors the body's), the stiffness that

@@ -36,8 +36,7 @@ RigidCylinderDynamics::RigidCylinderDynamics(std::vector<RigidCylinder> cylinder
   new_velocities_.resize(static_cast<std::size_t>(unknowns));
 }
 
-void RigidCylinderDynamics::solve_implicit_kick(double kick,
-                                                const std::vector<CylinderForce>& loads,
+void RigidCylinderDynamics::solve_implicit_kick(double kick, const std::vector<Load>& loads,
                                                 const LinearResistance& implicit_load) {
   const std::size_t all = 3 * cylinders_.size();
   if (implicit_load.resistance.size() != all * all || implicit_load.drive.size() != all)
@@ -102,7 +101,7 @@ void RigidCylinderDynamics::motions_at_step(std::vector<RigidMotion>& motions,
   }
 }
 
-void RigidCylinderDynamics::advance(double dt, const std::vector<CylinderForce>& loads,
+void RigidCylinderDynamics::advance(double dt, const std::vector<Load>& loads,
                                     std::vector<RigidDisplacement>& displacements,
                                     std::size_t first, const LinearResistance* implicit_load) {
   if (loads.size() != cylinders_.size())

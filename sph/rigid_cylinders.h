@@ -57,18 +57,13 @@ inline double laplacian_traction_torque_correction(double viscosity, double radi
 /// A neutrally buoyant (or any density) cylinder at rest at (x, y).
 RigidCylinder make_cylinder(double x, double y, double radius, double density);
 
-/// Total load on a cylinder: force [N/m] and torque about its centre [N m/m].
-struct CylinderForce {
-  double force_x = 0, force_y = 0, torque = 0;
-};
-
 /// A load linear in the cylinders' velocities, f = drive - resistance q, q = (v_x, v_y,
 /// omega) per cylinder (3N entries), integrated implicitly by RigidCylinderDynamics::advance.
 struct LinearResistance {
   std::vector<double> resistance; // R (3N x 3N, row-major) [N s/m^2, N s/m, N s]; R = R^T >= 0
   std::vector<double> drive;      // (3N) [N/m, N m/m]
   /// Its load on cylinder k at the velocities q (3N): (drive - R q) rows 3k .. 3k + 2.
-  CylinderForce on_cylinder(std::size_t k, const std::vector<double>& q) const {
+  Load on_cylinder(std::size_t k, const std::vector<double>& q) const {
     const std::size_t unknowns = drive.size();
     double load[3];
     for (std::size_t row = 0; row < 3; ++row) {
@@ -95,7 +90,7 @@ public:
   /// (appended after `first` entries), matching what the fluid solver moves.
   /// `implicit_load` (optional): a linear load treated implicitly (see above), not included
   /// in `loads`.
-  void advance(double dt, const std::vector<CylinderForce>& loads,
+  void advance(double dt, const std::vector<Load>& loads,
                std::vector<RigidDisplacement>& displacements, std::size_t first,
                const LinearResistance* implicit_load = nullptr);
   /// Whether the first (half-step) kick is still to come.
@@ -107,7 +102,7 @@ public:
 
 private:
   /// New velocities of the free cylinders under the implicit load (into workspace).
-  void solve_implicit_kick(double kick, const std::vector<CylinderForce>& loads,
+  void solve_implicit_kick(double kick, const std::vector<Load>& loads,
                            const LinearResistance& implicit_load);
 
   std::vector<RigidCylinder> cylinders_;

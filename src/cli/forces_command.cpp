@@ -35,7 +35,7 @@ int forces_command(const Scene& scene, const std::string& solver_option, std::os
       const auto& c = scene.particles.centers[i];
       const auto& load = report.loads[i];
       csv << solver->name() << ',' << i + 1 << ',' << c[0] << ',' << c[1] << ',' << load.force_x
-          << ',' << load.force_y << ',' << load.torque_z << '\n';
+          << ',' << load.force_y << ',' << load.torque << '\n';
     }
   }
   return 0;

@@ -52,6 +52,11 @@ fem::FEOptions options_of(const Scene& scene) {
   return o;
 }
 
+// The one conversion between the libraries' load types (fem/ and sph/ do not see each other).
+sph::Load sph_load(const fem::Load& load) {
+  return {load.force_x, load.force_y, load.torque};
+}
+
 } // namespace
 
 FEMagneticSolver::FEMagneticSolver(const Scene& scene_) : scene(scene_) {
@@ -108,7 +113,7 @@ MagneticForceReport FEMagneticSolver::compute(const std::vector<std::array<doubl
   report.remeshed = result.remeshed;
   report.amg_rebuilt = result.amg_rebuilt;
   for (const auto& l : result.loads)
-    report.loads.push_back({l.force_x, l.force_y, l.torque_z});
+    report.loads.push_back(sph_load(l));
   if (!report_)
     return report;
 

@@ -316,9 +316,8 @@ void print_forces(const Scene& scene, const FieldComparison& c, std::ostream& ou
     const auto& f = c.fe_loads[k];
     const auto& s = c.sph_loads[k];
     out << std::setprecision(10) << k + 1 << ',' << scene.particles.centers[k][0] << ','
-        << scene.particles.centers[k][1] << ',' << f.force_x << ',' << f.force_y << ','
-        << f.torque_z << ',' << s.force_x << ',' << s.force_y << ',' << s.torque_z << ','
-        << std::setprecision(4)
+        << scene.particles.centers[k][1] << ',' << f.force_x << ',' << f.force_y << ',' << f.torque
+        << ',' << s.force_x << ',' << s.force_y << ',' << s.torque << ',' << std::setprecision(4)
         << (scale > 0 ? std::hypot(s.force_x - f.force_x, s.force_y - f.force_y) / scale : 0.0)
         << '\n';
   }

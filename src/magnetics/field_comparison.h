@@ -67,7 +67,7 @@ struct ComparedSampleSet {
 struct FieldComparison {
   ComparedSampleSet grid, particles;
   std::vector<FieldDifferenceNorms> norms;
-  std::vector<CylinderLoad> fe_loads, sph_loads;
+  std::vector<sph::Load> fe_loads, sph_loads;
   double force_difference = 0; // max_i |F_sph,i - F_fe,i| / max_i |F_fe,i| (0 if no force)
   double fe_wall_time_s = 0, sph_wall_time_s = 0;
   const FieldDifferenceNorms& find(const std::string& sample_set, const std::string& region) const;

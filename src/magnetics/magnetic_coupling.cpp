@@ -19,10 +19,10 @@ MagneticCoupling::MagneticCoupling(const Scene& scene)
     solver_ = create_magnetic_solver(scene.magnetics.solver, scene);
     solver_->set_report(false);
   }
-  loads_.assign(scene.particles.count(), CylinderLoad{});
+  loads_.assign(scene.particles.count(), sph::Load{});
 }
 
-const std::vector<CylinderLoad>&
+const std::vector<sph::Load>&
 MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres, const double time) {
   ++requests_;
   if (!solver_)
@@ -94,7 +94,7 @@ MagneticCouplingState MagneticCoupling::state() const {
   MagneticCouplingState s;
   s.solved_at = solved_at_;
   for (const auto& l : loads_)
-    s.loads.insert(s.loads.end(), {l.force_x, l.force_y, l.torque_z});
+    s.loads.insert(s.loads.end(), {l.force_x, l.force_y, l.torque});
   s.solves = solves_;
   s.requests = requests_;
   s.mesh_regenerations = mesh_regenerations_;

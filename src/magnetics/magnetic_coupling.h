@@ -27,8 +27,8 @@ public:
   bool active() const { return solver_ != nullptr; }
   /// Forces per cylinder at `centres` (x unwrapped; wrapped into [0, L) for the solver) at
   /// time `time` (for the solve log).
-  const std::vector<CylinderLoad>& loads(const std::vector<std::array<double, 2>>& centres,
-                                         double time = 0);
+  const std::vector<sph::Load>& loads(const std::vector<std::array<double, 2>>& centres,
+                                      double time = 0);
   /// One CSV row per solve in DIR/magnetic_solves.csv: when, the mesh decision and its cost,
   /// the error indicator and the largest change of a force since the previous solve.
   /// resume_bytes > 0: an existing log is cut back to that size and appended to.
@@ -53,7 +53,7 @@ private:
   double threshold_ = 0; // [m]
   std::vector<std::array<double, 2>> solved_at_;
   std::vector<std::array<double, 2>> wrapped_;
-  std::vector<CylinderLoad> loads_;
+  std::vector<sph::Load> loads_;
   long solves_ = 0, requests_ = 0, mesh_regenerations_ = 0, amg_rebuilds_ = 0;
   double solve_time_ = 0, error_indicator_ = 0;
   std::string method_;

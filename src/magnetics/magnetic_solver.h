@@ -5,6 +5,7 @@
 // depth on each cylinder from the Maxwell stress T = mu0 (H (x) H - |H|^2/2 I).
 #pragma once
 
+#include "sph/load.h"
 #include "src/input/scene.h"
 
 #include <array>
@@ -14,16 +15,10 @@
 
 namespace magchain {
 
-struct CylinderLoad {
-  double force_x = 0;  // [N/m]
-  double force_y = 0;  // [N/m]
-  double torque_z = 0; // [N m/m]
-};
-
 struct MagneticForceReport {
-  std::vector<CylinderLoad> loads; // one per cylinder, in input order
-  std::string method;              // e.g. "fe-volume", "sph-ring"
-  double error_indicator = 0;      // solver's own estimate (relative), 0 if none
+  std::vector<sph::Load> loads; // one per cylinder, in input order
+  std::string method;           // e.g. "fe-volume", "sph-ring"
+  double error_indicator = 0;   // solver's own estimate (relative), 0 if none
   double wall_time_s = 0;
   std::string mesh_decision; // fe: whether the mesh was reused or regenerated, and why
   bool remeshed = false;     // fe: a mesh was generated for this solve

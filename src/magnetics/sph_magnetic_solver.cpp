@@ -147,8 +147,7 @@ MagneticForceReport SPHMagneticSolver::compute(const std::vector<std::array<doub
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("Particles/centers: ") + e.what());
   }
-  for (const auto& l : loads)
-    report.loads.push_back({l.force_x, l.force_y, l.torque_z});
+  report.loads.assign(loads.begin(), loads.end()); // the Maxwell load without its ring record
   return report;
 }
 

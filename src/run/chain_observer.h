@@ -16,8 +16,8 @@ namespace magchain {
 
 /// Loads on one cylinder by origin [N/m, N m/m].
 struct CylinderLoads {
-  sph::CylinderForce hydrodynamic, magnetic, contact;
-  sph::CylinderForce lubrication; // the sub-grid film at t_n (applied implicitly)
+  sph::Load hydrodynamic, magnetic, contact;
+  sph::Load lubrication; // the sub-grid film at t_n (applied implicitly)
 };
 
 struct ChainShape {

@@ -12,13 +12,13 @@ namespace {
 
 constexpr std::size_t first_body = ChannelFlow::first_cylinder_body;
 
-void accumulate(sph::CylinderForce& sum, const sph::CylinderForce& load) {
+void accumulate(sph::Load& sum, const sph::Load& load) {
   sum.force_x += load.force_x;
   sum.force_y += load.force_y;
   sum.torque += load.torque;
 }
 
-void divide(sph::CylinderForce& sum, long count) {
+void divide(sph::Load& sum, long count) {
   const double scale = count > 0 ? 1.0 / count : NAN;
   sum.force_x *= scale;
   sum.force_y *= scale;
@@ -43,8 +43,8 @@ CylinderCoupling::CylinderCoupling(const Scene& scene, const RunOptions& options
   if (monolithic_)
     flow.solver->set_implicit_bodies(&implicit_bodies_);
   if (options.load_average_from >= 0) {
-    result.hydrodynamic_mean.assign(count_, sph::CylinderForce{});
-    result.hydrodynamic_mean_late.assign(count_, sph::CylinderForce{});
+    result.hydrodynamic_mean.assign(count_, sph::Load{});
+    result.hydrodynamic_mean_late.assign(count_, sph::Load{});
     result.rotation_rate_mean.assign(count_, 0.0);
   }
 }
@@ -137,7 +137,7 @@ void CylinderCoupling::monolithic_rows() {
         {c.fixed || c.hold_centre ? 0.0 : c.vx, c.fixed || c.hold_centre ? 0.0 : c.vy, c.omega}};
     const double magnetic_force_x = magnetic_loads_ ? (*magnetic_loads_)[k].force_x : 0.0;
     const double magnetic_force_y = magnetic_loads_ ? (*magnetic_loads_)[k].force_y : 0.0;
-    const double magnetic_torque = magnetic_loads_ ? (*magnetic_loads_)[k].torque_z : 0.0;
+    const double magnetic_torque = magnetic_loads_ ? (*magnetic_loads_)[k].torque : 0.0;
     body.external_load = {
         {magnetic_force_x + explicit_contact * contact_[k][0] + c.mass * fluid.body_force_x,
          magnetic_force_y + explicit_contact * contact_[k][1] + c.mass * fluid.body_force_y,
@@ -182,14 +182,11 @@ sph::StepProblem CylinderCoupling::body_loads(bool first_step_of_run, double t,
       if (t >= late_from_)
         accumulate(result_.hydrodynamic_mean_late[k], l.hydrodynamic);
     }
-    l.magnetic = magnetic_loads_ ? sph::CylinderForce{(*magnetic_loads_)[k].force_x,
-                                                      (*magnetic_loads_)[k].force_y,
-                                                      (*magnetic_loads_)[k].torque_z}
-                                 : sph::CylinderForce{};
+    l.magnetic = magnetic_loads_ ? (*magnetic_loads_)[k] : sph::Load{};
     l.contact = {contact_[k][0], contact_[k][1], 0.0};
     // The film at t_n (reported; advance() applies it at q^{n+1/2}).
-    l.lubrication = lubricated_gaps_.empty() ? sph::CylinderForce{}
-                                             : film_load_.on_cylinder(k, body_velocities_);
+    l.lubrication =
+        lubricated_gaps_.empty() ? sph::Load{} : film_load_.on_cylinder(k, body_velocities_);
     record_coupling_numbers(first_step_of_run, k, hydro);
     if (!cylinders[k].fixed)
       record_work(first_step_of_run, k, motions[first_body + k]);
@@ -240,7 +237,7 @@ void CylinderCoupling::record_work(bool first_step_of_run, std::size_t k,
                                    const sph::RigidMotion& v) {
   const sph::RigidCylinder& c = flow_.cylinders.cylinders()[k];
   const CylinderLoads& l = loads_[k];
-  auto power = [&v](const sph::CylinderForce& f) {
+  auto power = [&v](const sph::Load& f) {
     return f.force_x * v.velocity_x + f.force_y * v.velocity_y + f.torque * v.angular_velocity;
   };
   RunResult::BodyWork& w = result_.body_work;

@@ -79,13 +79,13 @@ private:
 
   std::vector<std::array<double, 2>> centres_, initial_centres_, contact_;
   std::vector<CylinderLoads> loads_;
-  std::vector<sph::CylinderForce> total_loads_;
+  std::vector<sph::Load> total_loads_;
   sph::ContactSummary contact_summary_;
   std::vector<sph::LubricatedGap> lubricated_gaps_;
   sph::LinearResistance film_load_;          // the sub-grid film, applied implicitly
   sph::LinearResistance body_implicit_load_; // Contact/implicit: film + linearised contact
   std::vector<double> body_velocities_;
-  const std::vector<CylinderLoad>* magnetic_loads_ = nullptr;
+  const std::vector<sph::Load>* magnetic_loads_ = nullptr;
   sph::ImplicitBodySystem implicit_bodies_;
   std::array<double, 2> film_wall_force_{{0.0, 0.0}};
   long film_steps_ = 0; // steps with at least one film

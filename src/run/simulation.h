@@ -56,7 +56,7 @@ struct RunResult {
   // RunOptions::load_average_from >= 0: per cylinder, the mean hydrodynamic load (pair forces
   // + traction correction, as integrated) over the steps with t >= load_average_from, and over
   // the last half of that window (their difference shows whether the load has settled).
-  std::vector<sph::CylinderForce> hydrodynamic_mean, hydrodynamic_mean_late;
+  std::vector<sph::Load> hydrodynamic_mean, hydrodynamic_mean_late;
   std::vector<double> rotation_rate_mean; // per cylinder, the mean Omega of those steps [1/s]
   long hydrodynamic_mean_steps = 0;
   // Energy budget of the free cylinders over this run (not carried over a --resume): the

@@ -80,7 +80,7 @@ TEST(FETwoCylinders, NewtonThirdLawAndReferenceForce) {
   EXPECT_NEAR(f[1].force_y, ref[1].force_y, 1e-4 * std::abs(ref[1].force_y));
   EXPECT_NEAR(f[0].force_y + f[1].force_y, 0, 1e-4 * std::abs(f[1].force_y));
   EXPECT_NEAR(f[0].force_x, 0, 1e-4 * std::abs(f[1].force_y));
-  EXPECT_NEAR(f[0].torque_z, 0, 1e-4 * std::abs(f[1].force_y) * a);
+  EXPECT_NEAR(f[0].torque, 0, 1e-4 * std::abs(f[1].force_y) * a);
   EXPECT_LT(r.force_difference, 1e-2); // surface formula agrees to its (lower) accuracy
 }
 

@@ -188,7 +188,7 @@ TEST(FESlantedCut, ChainSpanningThePeriodTakesTheRoomierCut) {
   EXPECT_LT(r.cg_iterations, 40u); // measured 18
   double torque = 0;
   for (const auto& l : r.loads)
-    torque = std::max(torque, std::abs(l.torque_z));
+    torque = std::max(torque, std::abs(l.torque));
   std::printf("largest torque / (max |F| a) = %.3g\n", torque / (max_force(r.loads) * a));
   EXPECT_LT(torque, 1e-4 * max_force(r.loads) * a); // measured 2.1e-5
 }

@@ -214,7 +214,7 @@ TEST(Lubrication, ImplicitUpdateOfAStiffFilmDecaysWithoutRingingAndConservesMome
   RigidCylinderDynamics dynamics(cylinders, 0.0125);
   dynamics.set_started(true);
   dynamics.set_last_time_step(dt);
-  std::vector<CylinderForce> no_other_load(2);
+  std::vector<Load> no_other_load(2);
   std::vector<RigidDisplacement> displacements;
   LinearResistance film_load;
   double previous_approach = 4e-4;

@@ -47,7 +47,7 @@ TEST(RigidCylinders, LeapFrogIsExactUnderConstantLoad) {
   // x(t) = a t^2 / 2 and theta(t) = alpha t^2 / 2 hold exactly at every step.
   RigidCylinderDynamics dynamics({make_cylinder(0.3, 0.5, 0.1, 2.0)}, 1.0);
   const auto& c = dynamics.cylinders()[0];
-  const CylinderForce load{0.4, -0.2, 0.01};
+  const Load load{0.4, -0.2, 0.01};
   const double ax = load.force_x / c.mass, ay = load.force_y / c.mass;
   const double alpha = load.torque / c.moment_of_inertia;
   std::vector<RigidDisplacement> displacements;
@@ -77,7 +77,7 @@ TEST(RigidCylinders, FixedCylindersDoNotMove) {
   c.fixed = true;
   RigidCylinderDynamics dynamics({c}, 1.0);
   std::vector<RigidDisplacement> d;
-  dynamics.advance(0.1, {CylinderForce{1, 1, 1}}, d, 0);
+  dynamics.advance(0.1, {Load{1, 1, 1}}, d, 0);
   EXPECT_EQ(dynamics.cylinders()[0].x, 0.3);
   EXPECT_EQ(d[0].dx, 0.0);
   EXPECT_EQ(d[0].rotation, 0.0);
@@ -139,8 +139,8 @@ TEST(ContactForce, StopsAnAttractedPairBeforeContact) {
     const ContactSummary s = contact_forces(centres, a, 0.02, 1.0, model, forces);
     smallest_gap = std::min(smallest_gap, s.min_pair_gap);
     dynamics.advance(dt,
-                     {CylinderForce{forces[0][0], forces[0][1] + attraction, 0},
-                      CylinderForce{forces[1][0], forces[1][1] - attraction, 0}},
+                     {Load{forces[0][0], forces[0][1] + attraction, 0},
+                      Load{forces[1][0], forces[1][1] - attraction, 0}},
                      displacements, 0);
   }
   const double expected = zeta * (1 - std::sqrt(0.75));
@@ -177,12 +177,12 @@ TEST(ContactForce, ImplicitContactHoldsTheEquilibriumGapAtTenTimesTheExplicitSte
         load.resistance.assign(36, 0.0);
         load.drive = {forces[0][0], forces[0][1], 0, forces[1][0], forces[1][1], 0};
         add_contact_resistance(centres, a, length, 1.0, model, dt, load.resistance);
-        dynamics.advance(dt, {CylinderForce{0, attraction, 0}, CylinderForce{0, -attraction, 0}},
-                         displacements, 0, &load);
+        dynamics.advance(dt, {Load{0, attraction, 0}, Load{0, -attraction, 0}}, displacements, 0,
+                         &load);
       } else {
         dynamics.advance(dt,
-                         {CylinderForce{forces[0][0], forces[0][1] + attraction, 0},
-                          CylinderForce{forces[1][0], forces[1][1] - attraction, 0}},
+                         {Load{forces[0][0], forces[0][1] + attraction, 0},
+                          Load{forces[1][0], forces[1][1] - attraction, 0}},
                          displacements, 0);
       }
     }
@@ -275,8 +275,7 @@ struct CylinderChannel {
     ASSERT_TRUE(solver->evaluate(motions).ok);
     const BodyLoad& load = solver->body_loads()[2];
     displacements.assign(2, RigidDisplacement{});
-    dynamics->advance(dt, {CylinderForce{load.force_x, load.force_y, load.torque}}, displacements,
-                      2);
+    dynamics->advance(dt, {Load{load.force_x, load.force_y, load.torque}}, displacements, 2);
     const StepProblem problem = solver->advance(dt, displacements, motions);
     ASSERT_TRUE(problem.ok) << problem.message;
   }
@@ -405,8 +404,8 @@ TEST(FluidBodyCoupling, MonolithicBodyCouplingConservesMomentumWhereThePartition
       coupling = std::max(coupling, dt * 2 * load.viscous_coupling * cylinder.radius *
                                         cylinder.radius / cylinder.moment_of_inertia);
       displacements.assign(2, RigidDisplacement{});
-      channel.dynamics->advance(dt, {CylinderForce{load.force_x, load.force_y, load.torque}},
-                                displacements, 2);
+      channel.dynamics->advance(dt, {Load{load.force_x, load.force_y, load.torque}}, displacements,
+                                2);
       diverged = !channel.solver->advance(dt, displacements, motions).ok ||
                  !(std::abs(cylinder.omega) < 10 * omega0);
     }
@@ -655,7 +654,7 @@ TEST(RigidCylinders, FixedCylinderTurnsAtItsPrescribedRate) {
     dynamics.motions_at_step(motions, 0);
     EXPECT_EQ(motions[0].angular_velocity, -0.5); // whatever the load
     EXPECT_EQ(motions[0].velocity_x, 0.0);
-    dynamics.advance(0.1, {CylinderForce{1, 1, 1}}, d, 0);
+    dynamics.advance(0.1, {Load{1, 1, 1}}, d, 0);
     EXPECT_EQ(d[0].dx, 0.0);
     EXPECT_DOUBLE_EQ(d[0].rotation, -0.05);
   }

@@ -135,7 +135,7 @@ TEST(FieldComparison, CommandWritesFilesAndRejectsBadGrid) {
 TEST(MagneticForces, ScaleWithAppliedFieldSquaredForBothSolvers) {
   const std::string pair = "0.0019,0.0035; 0.0031,0.0064";
   for (const auto kind : {MagneticSolverKind::fe, MagneticSolverKind::sph}) {
-    std::vector<CylinderLoad> base;
+    std::vector<sph::Load> base;
     for (const double factor : {1.0, 3.0, 0.1}) {
       const Scene scene = channel_scene(pair, 1.0, 6.0, factor * field);
       auto solver = create_magnetic_solver(kind, scene);

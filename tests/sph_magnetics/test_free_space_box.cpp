@@ -51,7 +51,7 @@ reference::MultipoleLoad free_space_load(double gap, bool parallel, double chi) 
   return reference::free_space_loads(cylinders, a, field, mu0)[1];
 }
 
-CylinderLoad fe_load(const Scene& scene) {
+sph::Load fe_load(const Scene& scene) {
   return create_magnetic_solver(MagneticSolverKind::fe, scene)
       ->compute(scene.particles.centers)
       .loads[1];
@@ -75,7 +75,7 @@ TEST(FreeSpaceBox, TruncationErrorFallsLikeInverseBoxSizeSquared) {
     const double free_force = std::hypot(free.force_x, free.force_y);
     std::vector<double> excess;
     for (const double side_over_a : {20.0, 40.0}) {
-      const CylinderLoad f = fe_load(box_scene(side_over_a * a, gap, parallel, chi, 6, 3, 0.2));
+      const sph::Load f = fe_load(box_scene(side_over_a * a, gap, parallel, chi, 6, 3, 0.2));
       excess.push_back(std::hypot(f.force_x, f.force_y) / free_force - 1);
       const double mean_field_estimate = 4 * M_PI * K / (side_over_a * side_over_a);
       std::cout << (parallel ? "parallel" : "perpendicular") << ", box " << side_over_a
@@ -97,9 +97,9 @@ TEST(FreeSpaceBox, TruncationErrorFallsLikeInverseBoxSizeSquared) {
 TEST(FreeSpaceBox, PerpendicularPairRepelsInSPHAndFE) {
   const double chi = 1, gap = a, side = 20 * a;
   const Scene scene = box_scene(side, gap, false, chi, 9);
-  const CylinderLoad fe = fe_load(scene);
+  const sph::Load fe = fe_load(scene);
   SPHMagneticSolver solver(scene);
-  const CylinderLoad sph = solver.compute(scene.particles.centers).loads[1];
+  const sph::Load sph = solver.compute(scene.particles.centers).loads[1];
   const reference::MultipoleLoad free = free_space_load(gap, false, chi);
   std::cout << "perpendicular pair, chi = 1: F_x SPH " << sph.force_x << ", FE " << fe.force_x
             << ", multipole " << free.force_x << " N/m\n";

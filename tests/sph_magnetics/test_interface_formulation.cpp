@@ -78,7 +78,7 @@ TEST(SPHInterfaceFormulation, UniformFieldThroughOneCylinder) {
     worst.push_back(inner);
     const double scale = mu0 * field * field * a;
     EXPECT_LT(std::abs(r.loads[0].force_x), 1e-9 * scale);
-    EXPECT_LT(std::abs(r.loads[0].torque_z), 1e-9 * scale * a);
+    EXPECT_LT(std::abs(r.loads[0].torque), 1e-9 * scale * a);
   }
   EXPECT_LT(worst[1], worst[0]);
 }

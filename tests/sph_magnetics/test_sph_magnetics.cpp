@@ -127,7 +127,7 @@ TEST(SPHMagnetostatics, SingleCentredCylinder) {
   ASSERT_EQ(r.loads.size(), 1u);
   const double scale = stress_scale();
   EXPECT_LT(std::abs(r.loads[0].force_x), 1e-10 * scale);
-  EXPECT_LT(std::abs(r.loads[0].torque_z), 1e-10 * scale * a);
+  EXPECT_LT(std::abs(r.loads[0].torque), 1e-10 * scale * a);
   EXPECT_LT(std::abs(r.loads[0].force_y), 1e-3 * scale);
 
   const auto& f = solver.last_field();

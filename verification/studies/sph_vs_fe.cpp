@@ -144,12 +144,12 @@ MagneticForceReport fe_solve(const std::vector<std::string>& overrides) {
   return fe.compute(scene.particles.centers);
 }
 
-std::vector<CylinderLoad> multipole_loads(const Configuration& c, double chi) {
+std::vector<sph::Load> multipole_loads(const Configuration& c, double chi) {
   const Scene scene = read_scene(case_file, c.overrides);
   std::vector<reference::MultipoleCylinder> cylinders;
   for (const auto& x : c.centers)
     cylinders.push_back({x[0], x[1], chi});
-  std::vector<CylinderLoad> loads;
+  std::vector<sph::Load> loads;
   for (const auto& l : reference::free_space_loads(cylinders, a, scene.magnetics.applied_field,
                                                    scene.magnetics.vacuum_permeability))
     loads.push_back({l.force_x, l.force_y, l.torque_z});
@@ -157,8 +157,7 @@ std::vector<CylinderLoad> multipole_loads(const Configuration& c, double chi) {
 }
 
 // max_i |F_i - R_i| / max_i |R_i| (vector norms of the forces)
-double relative_force_error(const std::vector<CylinderLoad>& f,
-                            const std::vector<CylinderLoad>& r) {
+double relative_force_error(const std::vector<sph::Load>& f, const std::vector<sph::Load>& r) {
   double error = 0, scale = 0;
   for (std::size_t i = 0; i < r.size(); ++i) {
     error = std::max(error, std::hypot(f[i].force_x - r[i].force_x, f[i].force_y - r[i].force_y));
@@ -175,11 +174,11 @@ struct Quantity {
     return std::string(x_component ? "Fx" : "Fy") + " of cylinder " + std::to_string(cylinder + 1) +
            " [N/m]";
   }
-  double of(const std::vector<CylinderLoad>& loads) const {
+  double of(const std::vector<sph::Load>& loads) const {
     return x_component ? loads[cylinder].force_x : loads[cylinder].force_y;
   }
 };
-Quantity largest_component(const std::vector<CylinderLoad>& r) {
+Quantity largest_component(const std::vector<sph::Load>& r) {
   Quantity q;
   double scale = -1;
   for (std::size_t i = 0; i < r.size(); ++i)
@@ -352,8 +351,7 @@ int run_study(const StudyOptions& options) {
       for (const double chi : box_chi) {
         if (quick && (gap != 1 || chi != 1))
           continue;
-        const std::vector<CylinderLoad> reference =
-            multipole_loads(free_pair(gap, parallel, 0), chi);
+        const std::vector<sph::Load> reference = multipole_loads(free_pair(gap, parallel, 0), chi);
         const Quantity q = largest_component(reference);
         for (const double box : truncation_boxes) {
           const Configuration c = free_pair(gap, parallel, box);
@@ -413,7 +411,7 @@ int run_study(const StudyOptions& options) {
     for (const double chi : sph_case.chis) {
       const MagneticForceReport& reference = fine_reference(c, chi);
       const Quantity q = largest_component(reference.loads);
-      std::vector<CylinderLoad> multipole;
+      std::vector<sph::Load> multipole;
       std::string multipole_value = "-", fe_vs_multipole = "-";
       if (c.free_space_pair) {
         multipole = multipole_loads(c, chi);

@@ -32,7 +32,7 @@ namespace {
 using namespace magchain;
 using namespace magchain::verification;
 
-double largest_force(const std::vector<CylinderLoad>& loads, std::size_t& which) {
+double largest_force(const std::vector<sph::Load>& loads, std::size_t& which) {
   double scale = 0;
   for (std::size_t i = 0; i < loads.size(); ++i) {
     const double f = std::hypot(loads[i].force_x, loads[i].force_y);
@@ -45,7 +45,7 @@ double largest_force(const std::vector<CylinderLoad>& loads, std::size_t& which)
 }
 
 // max_i |F_i - factor G_i|
-double largest_difference(const std::vector<CylinderLoad>& f, const std::vector<CylinderLoad>& g,
+double largest_difference(const std::vector<sph::Load>& f, const std::vector<sph::Load>& g,
                           double factor = 1.0) {
   double d = 0;
   for (std::size_t i = 0; i < f.size(); ++i)
@@ -95,8 +95,8 @@ const StudyRegistration registration(
       const std::string quick = options.quick ? "1" : "0";
 
       for (const auto& configuration : configurations) {
-        std::vector<CylinderLoad> fe_first;
-        std::map<double, std::vector<CylinderLoad>> sph_first;
+        std::vector<sph::Load> fe_first;
+        std::map<double, std::vector<sph::Load>> sph_first;
         double first_field = 0;
         for (const double mason : masons) {
           const std::vector<std::string> overrides = {"Magnetics/Mason number=" +
@@ -122,8 +122,8 @@ const StudyRegistration registration(
           }
           const double factor = (h0 / first_field) * (h0 / first_field);
           auto scaling_row = [&](const std::string& solver, const std::string& resolution,
-                                 const std::vector<CylinderLoad>& loads,
-                                 const std::vector<CylinderLoad>& base, double wall_time) {
+                                 const std::vector<sph::Load>& loads,
+                                 const std::vector<sph::Load>& base, double wall_time) {
             std::size_t k = 0;
             const double own_scale = largest_force(loads, k);
             table.add_row(
