@@ -479,17 +479,17 @@ void snap_and_label(const ProblemDescription& p, const FittedMesh& mesh,
           face->set_manifold_id(outer_manifold_id);
           for (unsigned int v = 0; v < 2; ++v) {
             Point<2>& x = face->vertex(v);
-            const Point<2> centre(mesh.cluster_center[0], mesh.cluster_center[1]);
-            x = centre + (x - centre) * (mesh.outer_radius / (x - centre).norm());
+            const Point<2> center(mesh.cluster_center[0], mesh.cluster_center[1]);
+            x = center + (x - center) * (mesh.outer_radius / (x - center).norm());
           }
         }
       } else if (cell->material_id() > 0 && cell->neighbor(f)->material_id() == 0) {
         const unsigned int i = cell->material_id() - 1;
-        const Point<2> centre(mesh.centers[i][0], mesh.centers[i][1]);
+        const Point<2> center(mesh.centers[i][0], mesh.centers[i][1]);
         face->set_manifold_id(i + 1);
         for (unsigned int v = 0; v < 2; ++v) {
           Point<2>& x = face->vertex(v);
-          x = centre + (x - centre) * (a / (x - centre).norm());
+          x = center + (x - center) * (a / (x - center).norm());
         }
       }
     }

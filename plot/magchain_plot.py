@@ -505,7 +505,7 @@ def plot_speed_error(args):
 SCENE_DEFAULTS = {"Domain/length": "0.01", "Domain/height": "0.025",
                   "Particles/radius": "0.00125", "Particles/centers": "",
                   "Particles/chain cylinders": "0", "Particles/chain gap": "1",
-                  "Particles/chain centre": "", "Particles/susceptibility": "1",
+                  "Particles/chain center": "", "Particles/susceptibility": "1",
                   "SPH/particles per radius": "18.75", "SPH/particle spacing": "0",
                   "Flow/mode": "saos", "Magnetics/solver": "fe",
                   "Magnetics/Mason number": "", "Magnetics/applied field": "0"}
@@ -552,9 +552,9 @@ def length(values, name):
     return value  # a bare number is in m
 
 
-def scene_centres(values):
+def scene_centers(values):
     """Cylinder centres as src/input/scene.cpp makes them: Particles/centers, or a vertical
-    chain of 'chain cylinders' centred at 'chain centre' with surface gaps 'chain gap'."""
+    chain of 'chain cylinders' centred at 'chain center' with surface gaps 'chain gap'."""
     L, H, a = (length(values, k) for k in ("Domain/length", "Domain/height", "Particles/radius"))
     spacing = length(values, "SPH/particle spacing") or a / float(values["SPH/particles per radius"])
     text = values["Particles/centers"].strip().strip('"')
@@ -564,9 +564,9 @@ def scene_centres(values):
     n = int(float(values["Particles/chain cylinders"]))
     gap, in_spacings = length_or_spacings(values["Particles/chain gap"], "Particles/chain gap")
     gap = gap * spacing if in_spacings else gap
-    centre = values["Particles/chain centre"].strip().strip('"')
-    cx, cy = ([length_or_spacings(c, "Particles/chain centre")[0] for c in centre.split(",")]
-              if centre else (0.5 * L, 0.5 * H))
+    center = values["Particles/chain center"].strip().strip('"')
+    cx, cy = ([length_or_spacings(c, "Particles/chain center")[0] for c in center.split(",")]
+              if center else (0.5 * L, 0.5 * H))
     pitch = 2 * a + gap
     return [(cx, cy + (k - 0.5 * (n - 1)) * pitch) for k in range(n)], spacing
 
@@ -578,7 +578,7 @@ def plot_geometry(args):
     fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 6.2), squeeze=False)
     for ax, (path, v) in zip(axes[0], scenes):
         L, H, a = (length(v, k) for k in ("Domain/length", "Domain/height", "Particles/radius"))
-        centres, dp = scene_centres(v)
+        centers, dp = scene_centers(v)
         mm = 1e3
         wall = 0.06 * H
         for y0 in (-wall, H):  # the walls, drawn as hatched bands
@@ -586,7 +586,7 @@ def plot_geometry(args):
                                    hatch="///", lw=0.8))
         for x in (0, L):  # periodic sides
             ax.plot([x * mm, x * mm], [0, H * mm], "k--", lw=0.8)
-        for k, (x, y) in enumerate(centres):
+        for k, (x, y) in enumerate(centers):
             for shift in (-L, 0, L):  # periodic images where a cylinder crosses a side
                 if -a < x + shift < L + a:
                     ax.add_patch(Circle(((x + shift) * mm, y * mm), a * mm, fc="C1", ec="k",
@@ -609,10 +609,10 @@ def plot_geometry(args):
         chi = v["Particles/susceptibility"]
         mason = v["Magnetics/Mason number"] or "from the applied field"
         gaps = ""
-        if len(centres) > 1:
-            g = min(math.dist(p, q) for i, p in enumerate(centres) for q in centres[i + 1:]) - 2 * a
+        if len(centers) > 1:
+            g = min(math.dist(p, q) for i, p in enumerate(centers) for q in centers[i + 1:]) - 2 * a
             gaps = f", smallest gap a/{a / g:.3g}" if g > 0 else ""
-        ax.set_title(f"{os.path.basename(path)}\n{len(centres)} cylinders, a = {a * mm:g} mm, "
+        ax.set_title(f"{os.path.basename(path)}\n{len(centers)} cylinders, a = {a * mm:g} mm, "
                      f"chi = {chi}{gaps}\nL = {L * mm:g} mm, H = {H * mm:g} mm, "
                      f"{'steady shear' if steady else 'SAOS'}, Mn = {mason}", fontsize=8)
         ax.set_xlim(-0.05 * L * mm, 1.05 * L * mm)

@@ -68,15 +68,15 @@ void CoarseCorrection::factor() {
   const std::int32_t coarse = static_cast<std::int32_t>(coarse_size());
   double diagonal_sum = 0;
   int filled = 0;
-  const int centre = reach_ * (2 * reach_ + 1) + reach_;
+  const int center = reach_ * (2 * reach_ + 1) + reach_;
   for (std::int32_t a = 0; a < coarse; ++a)
-    if (stencil_[static_cast<std::size_t>(a) * slots_ + centre] > 0) {
-      diagonal_sum += stencil_[static_cast<std::size_t>(a) * slots_ + centre];
+    if (stencil_[static_cast<std::size_t>(a) * slots_ + center] > 0) {
+      diagonal_sum += stencil_[static_cast<std::size_t>(a) * slots_ + center];
       ++filled;
     }
   const double shift = filled > 0 ? 1e-8 * diagonal_sum / filled : 0.0;
   auto entry = [&](std::int32_t a, std::int32_t b) {
-    const double own = stencil_[static_cast<std::size_t>(a) * slots_ + centre];
+    const double own = stencil_[static_cast<std::size_t>(a) * slots_ + center];
     return b == a ? (own > 0 ? own + shift : 1.0)
                   : 0.5 * (stencil_[static_cast<std::size_t>(a) * slots_ + slot(a, b)] +
                            stencil_[static_cast<std::size_t>(b) * slots_ + slot(b, a)]);

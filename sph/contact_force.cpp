@@ -7,19 +7,19 @@
 
 namespace magchain::sph {
 
-ContactSummary contact_forces(const std::vector<std::array<double, 2>>& centres, double radius,
+ContactSummary contact_forces(const std::vector<std::array<double, 2>>& centers, double radius,
                               double length, double height, const ContactModel& model,
                               std::vector<std::array<double, 2>>& forces) {
-  const std::size_t n = centres.size();
+  const std::size_t n = centers.size();
   forces.assign(n, {0.0, 0.0});
   ContactSummary summary;
   summary.min_pair_gap = std::numeric_limits<double>::infinity();
   summary.min_wall_gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      double dx = centres[i][0] - centres[j][0];
+      double dx = centers[i][0] - centers[j][0];
       dx = nearest_image(dx, length); // nearest periodic image
-      const double dy = centres[i][1] - centres[j][1];
+      const double dy = centers[i][1] - centers[j][1];
       const double distance = std::hypot(dx, dy);
       const double gap = distance - 2.0 * radius;
       summary.min_pair_gap = std::min(summary.min_pair_gap, gap);
@@ -33,8 +33,8 @@ ContactSummary contact_forces(const std::vector<std::array<double, 2>>& centres,
       forces[j][0] -= f * dx / distance;
       forces[j][1] -= f * dy / distance;
     }
-    const double bottom_gap = centres[i][1] - radius;
-    const double top_gap = height - centres[i][1] - radius;
+    const double bottom_gap = centers[i][1] - radius;
+    const double top_gap = height - centers[i][1] - radius;
     summary.min_wall_gap = std::min({summary.min_wall_gap, bottom_gap, top_gap});
     if (!model.walls)
       continue;
@@ -45,18 +45,18 @@ ContactSummary contact_forces(const std::vector<std::array<double, 2>>& centres,
   return summary;
 }
 
-void add_contact_resistance(const std::vector<std::array<double, 2>>& centres, double radius,
+void add_contact_resistance(const std::vector<std::array<double, 2>>& centers, double radius,
                             double length, double height, const ContactModel& model, double dt,
                             std::vector<double>& resistance) {
-  const std::size_t n = centres.size(), size = 3 * n;
+  const std::size_t n = centers.size(), size = 3 * n;
   auto add = [&](std::size_t row, std::size_t column, double value) {
     resistance[row * size + column] += value;
   };
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      double dx = centres[i][0] - centres[j][0];
+      double dx = centers[i][0] - centers[j][0];
       dx = nearest_image(dx, length);
-      const double dy = centres[i][1] - centres[j][1];
+      const double dy = centers[i][1] - centers[j][1];
       const double distance = std::hypot(dx, dy);
       const double k = model.stiffness(distance - 2.0 * radius);
       if (k == 0.0 || distance == 0.0)
@@ -74,7 +74,7 @@ void add_contact_resistance(const std::vector<std::array<double, 2>>& centres, d
     if (!model.walls)
       continue;
     const double k_walls =
-        model.stiffness(centres[i][1] - radius) + model.stiffness(height - centres[i][1] - radius);
+        model.stiffness(centers[i][1] - radius) + model.stiffness(height - centers[i][1] - radius);
     add(3 * i + 1, 3 * i + 1, dt * k_walls);
   }
 }

@@ -49,7 +49,7 @@ struct ContactSummary {
 
 /// Contact forces on cylinders of radius a at `centres` (x periodic with `length`, walls at
 /// y = 0 and y = height); forces[k] = {Fx, Fy} [N/m]. Returns the gaps it saw.
-ContactSummary contact_forces(const std::vector<std::array<double, 2>>& centres, double radius,
+ContactSummary contact_forces(const std::vector<std::array<double, 2>>& centers, double radius,
                               double length, double height, const ContactModel& model,
                               std::vector<std::array<double, 2>>& forces);
 
@@ -66,7 +66,7 @@ ContactSummary contact_forces(const std::vector<std::array<double, 2>>& centres,
 /// contact's own oscillation (period 2 pi sqrt(m / 2k), resolved by the explicit step's
 /// 0.2 sqrt(m / 2k)) is damped instead, which is what a stand-in for the unresolved
 /// lubrication film should do.
-void add_contact_resistance(const std::vector<std::array<double, 2>>& centres, double radius,
+void add_contact_resistance(const std::vector<std::array<double, 2>>& centers, double radius,
                             double length, double height, const ContactModel& model, double dt,
                             std::vector<double>& resistance);
 

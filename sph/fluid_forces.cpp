@@ -189,9 +189,9 @@ void compute_boundary_loads(const ParticleArrays& p, const CellList& cells, cons
             lever += 0.5 * (-dx * pair_fy + dy * pair_fx);
           });
       const RigidMotion& m = motions[p.body[j]];
-      double rx = x[j] - m.centre_x;
+      double rx = x[j] - m.center_x;
       rx = nearest_image(rx, length);
-      const double ry = y[j] - m.centre_y;
+      const double ry = y[j] - m.center_y;
       BodyLoad& load = mine[p.body[j]];
       load.force_x += fx;
       load.force_y += fy;
@@ -397,9 +397,9 @@ compute_fluid_rates_symmetric(ParticleArrays& p, const CellList& cells, const Ke
         p.inverse_viscous_moment_next[i] = 0.0;
         p.transport_ax[i] = p.transport_ay[i] = 0.0;
         const RigidMotion& m = motions[p.body[i]];
-        double rx = x[i] - m.centre_x;
+        double rx = x[i] - m.center_x;
         rx = nearest_image(rx, length);
-        const double ry = y[i] - m.centre_y;
+        const double ry = y[i] - m.center_y;
         BodyLoad& load = mine[p.body[i]];
         load.force_x += force_x[i];
         load.force_y += force_y[i];

@@ -148,9 +148,9 @@ void ImplicitViscousStep::setup_bodies(const ParticleArrays& p,
     if (body_slot_[j] < 0)
       continue;
     const RigidMotion& m = motions[p.body[j]];
-    double rx = p.x[j] - m.centre_x;
+    double rx = p.x[j] - m.center_x;
     rx = nearest_image(rx, length);
-    const double ry = p.y[j] - m.centre_y;
+    const double ry = p.y[j] - m.center_y;
     // rho_j = (r_j - c) + sum_f beta_jf (r_f - c), r_f - c = (r_j - c) - (r_j - r_f)
     double arm_x = rx, arm_y = ry, beta_sum = 0;
     const std::uint32_t* columns = &column_[j * stride];
@@ -692,10 +692,10 @@ double ImplicitViscousStep::viscous_pair_forces(ParticleArrays& p,
         double dx = p.x[i] - p.x[j];
         dx = nearest_image(dx, length);
         const double dy = p.y[i] - p.y[j];
-        double rx = p.x[j] - m.centre_x;
+        double rx = p.x[j] - m.center_x;
         rx = nearest_image(rx, length);
         // lever: the pair midpoint, (r_j - c) + (r_i - r_j)/2
-        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.centre_y + 0.5 * dy;
+        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.center_y + 0.5 * dy;
         BodyLoad& load = mine[p.body[j]];
         load.force_x -= pair_fx;
         load.force_y -= pair_fy;

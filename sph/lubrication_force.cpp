@@ -29,18 +29,18 @@ GapResistance subgrid_gap_resistance(const LubricationModel& model, double reduc
           std::max(0.0, film.tangential - resolved.tangential)};
 }
 
-void find_lubricated_gaps(const std::vector<std::array<double, 2>>& centres, double radius,
+void find_lubricated_gaps(const std::vector<std::array<double, 2>>& centers, double radius,
                           double length, double height, const LubricationModel& model,
                           std::vector<LubricatedGap>& gaps) {
   gaps.clear();
   if (!model.active())
     return;
-  const std::size_t n = centres.size();
+  const std::size_t n = centers.size();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      double dx = centres[i][0] - centres[j][0];
+      double dx = centers[i][0] - centers[j][0];
       dx = nearest_image(dx, length); // nearest periodic image
-      const double dy = centres[i][1] - centres[j][1];
+      const double dy = centers[i][1] - centers[j][1];
       const double distance = std::hypot(dx, dy);
       const double gap = distance - 2.0 * radius;
       if (gap >= model.cutoff_gap || distance == 0.0)
@@ -58,7 +58,7 @@ void find_lubricated_gaps(const std::vector<std::array<double, 2>>& centres, dou
     }
     if (!model.walls)
       continue;
-    const double wall_gaps[2] = {centres[i][1] - radius, height - centres[i][1] - radius};
+    const double wall_gaps[2] = {centers[i][1] - radius, height - centers[i][1] - radius};
     for (int w = 0; w < 2; ++w) {
       if (wall_gaps[w] >= model.cutoff_gap)
         continue;

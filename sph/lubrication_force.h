@@ -73,7 +73,7 @@ struct LubricatedGap {
 
 /// The gaps narrower than h_c among cylinders of radius a at `centres` (x periodic with
 /// `length`, walls at y = 0 and y = height), written into `gaps` (cleared first).
-void find_lubricated_gaps(const std::vector<std::array<double, 2>>& centres, double radius,
+void find_lubricated_gaps(const std::vector<std::array<double, 2>>& centers, double radius,
                           double length, double height, const LubricationModel& model,
                           std::vector<LubricatedGap>& gaps);
 

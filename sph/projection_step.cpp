@@ -462,9 +462,9 @@ double PressureProjection::add_gradient(ParticleArrays& p, const std::vector<dou
         double dx = p.x[i] - p.x[j];
         dx -= length * std::round(dx / length);
         const double dy = p.y[i] - p.y[j];
-        double rx = p.x[j] - m.centre_x;
+        double rx = p.x[j] - m.center_x;
         rx -= length * std::round(rx / length);
-        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.centre_y + 0.5 * dy;
+        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.center_y + 0.5 * dy;
         BodyLoad& load = mine[p.body[j]];
         load.force_x -= pair_fx;
         load.force_y -= pair_fy;
@@ -531,9 +531,9 @@ void PressureProjection::setup_body_coupling(const ParticleArrays& p,
         l.coupling_weight.insert(l.coupling_weight.end(), {0.0, 0.0, 0.0});
       }
       const RigidMotion& m = motions[p.body[j]];
-      double rx = p.x[j] - m.centre_x;
+      double rx = p.x[j] - m.center_x;
       rx -= length * std::round(rx / length);
-      const double ry = p.y[j] - m.centre_y;
+      const double ry = p.y[j] - m.center_y;
       const double v_i = p.current_volume[i];
       l.coupling_weight[3 * e] += v_i * weight_x_[slot];
       l.coupling_weight[3 * e + 1] += v_i * weight_y_[slot];
@@ -627,9 +627,9 @@ ProjectionSummary PressureProjection::project(ParticleArrays& p, double kick, do
       continue;
     }
     const RigidMotion& m = body_velocity[p.body[j]];
-    double rx = p.x[j] - m.centre_x;
+    double rx = p.x[j] - m.center_x;
     rx -= length * std::round(rx / length);
-    const double ry = p.y[j] - m.centre_y;
+    const double ry = p.y[j] - m.center_y;
     boundary_vx_[j] = m.velocity_x - m.angular_velocity * ry;
     boundary_vy_[j] = m.velocity_y + m.angular_velocity * rx;
   }

@@ -10,7 +10,7 @@
 namespace magchain::sph {
 
 struct RigidMotion {
-  double centre_x = 0, centre_y = 0;             // c [m] (walls: any point)
+  double center_x = 0, center_y = 0;             // c [m] (walls: any point)
   double velocity_x = 0, velocity_y = 0;         // V [m/s]
   double angular_velocity = 0;                   // omega [1/s]
   double acceleration_x = 0, acceleration_y = 0; // dV/dt [m/s^2]

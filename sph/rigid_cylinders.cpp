@@ -27,7 +27,7 @@ RigidCylinderDynamics::RigidCylinderDynamics(std::vector<RigidCylinder> cylinder
     if (!c.fixed && !(c.mass > 0 && c.moment_of_inertia > 0))
       throw std::invalid_argument("RigidCylinderDynamics: a free cylinder needs mass > 0");
     for (int r = 0; r < 3; ++r) {
-      const bool prescribed = c.fixed || (c.hold_centre && r < 2);
+      const bool prescribed = c.fixed || (c.hold_center && r < 2);
       free_index_.push_back(prescribed ? -1 : unknowns);
       unknowns += prescribed ? 0 : 1;
     }
@@ -85,8 +85,8 @@ void RigidCylinderDynamics::motions_at_step(std::vector<RigidMotion>& motions,
     const RigidCylinder& c = cylinders_[k];
     RigidMotion& m = motions[first + k];
     m = RigidMotion{};
-    m.centre_x = c.x - length_ * std::floor(c.x / length_);
-    m.centre_y = c.y;
+    m.center_x = c.x - length_ * std::floor(c.x / length_);
+    m.center_y = c.y;
     if (c.fixed) {
       m.angular_velocity = c.omega; // prescribed, constant
       continue;
@@ -134,7 +134,7 @@ void RigidCylinderDynamics::advance(double dt, const std::vector<Load>& loads,
       c.ay = loads[k].force_y / c.mass;
       c.alpha = loads[k].torque / c.moment_of_inertia;
     }
-    if (c.hold_centre) // the centre held at rest; the rotation as its torque makes it
+    if (c.hold_center) // the centre held at rest; the rotation as its torque makes it
       c.ax = c.ay = c.vx = c.vy = 0;
     c.vx += kick * c.ax;
     c.vy += kick * c.ay;

@@ -33,7 +33,7 @@ struct RigidCylinder {
   double mass = 0;              // rho_s pi a^2 [kg/m]
   double moment_of_inertia = 0; // m a^2 / 2 [kg m]
   bool fixed = false;           // held in place (fixed obstacle), turning at its omega
-  bool hold_centre = false;     // centre held at rest, rotation free (torque-free)
+  bool hold_center = false;     // centre held at rest, rotation free (torque-free)
   double x = 0, y = 0;          // centre X^n, x unwrapped [m]
   double angle = 0;             // theta^n [rad]
   double vx = 0, vy = 0;        // V^{n-1/2} [m/s]

@@ -23,9 +23,9 @@ void extrapolate_boundary_state(ParticleArrays& p, const CellList& cells, const 
       continue;
     const RigidMotion& m = motions[p.body[w]];
     // Position relative to the body centre, nearest periodic image in x.
-    double rx = x[w] - m.centre_x;
+    double rx = x[w] - m.center_x;
     rx = nearest_image(rx, length);
-    const double ry = y[w] - m.centre_y;
+    const double ry = y[w] - m.center_y;
     // Rigid-body velocity and acceleration at the particle.
     const double vbx = m.velocity_x - m.angular_velocity * ry;
     const double vby = m.velocity_y + m.angular_velocity * rx;

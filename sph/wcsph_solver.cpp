@@ -211,12 +211,12 @@ StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>
       // Rigid motion of the body: rotate about the old centre, then translate.
       const RigidMotion& m = motions_before[p.body[i]];
       const RigidDisplacement& d = displacements[p.body[i]];
-      double rx = p.x[i] - m.centre_x;
+      double rx = p.x[i] - m.center_x;
       rx = nearest_image(rx, length);
-      const double ry = p.y[i] - m.centre_y;
+      const double ry = p.y[i] - m.center_y;
       const double c = std::cos(d.rotation), s = std::sin(d.rotation);
-      p.x[i] = m.centre_x + d.dx + c * rx - s * ry;
-      p.y[i] = m.centre_y + d.dy + s * rx + c * ry;
+      p.x[i] = m.center_x + d.dx + c * rx - s * ry;
+      p.y[i] = m.center_y + d.dy + s * rx + c * ry;
       p.vx[i] = p.velocity_x[i];
       p.vy[i] = p.velocity_y[i];
     }

@@ -191,8 +191,8 @@ CaseSummary read_case_summary(const SweepSpec& spec, const SweepCase& c) {
         read_csv_columns(c.directory + "/stress.csv", {"t", "strain", "sigma_bottom", "sigma_top"});
     const auto chain = read_csv_columns(c.directory + "/chain.csv", {"t", "P1_dx", "tilt_deg"});
     double lowest = scene.particles.centers.front()[1];
-    for (const auto& centre : scene.particles.centers)
-      lowest = std::min(lowest, centre[1]);
+    for (const auto& center : scene.particles.centers)
+      lowest = std::min(lowest, center[1]);
     // Affine direction: a tracer at height y moves with gamma (y - H/2).
     const double affine_sign = lowest < 0.5 * scene.domain.height ? -1.0 : 1.0;
     if (!stress[0].empty() && !chain[0].empty()) {

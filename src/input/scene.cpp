@@ -154,7 +154,7 @@ struct GivenInputs {
   double reynolds = 0, particle_reynolds = 0; // Fluid: 0 = not given
   int chain_cylinders = 0;                    // Particles: a generated chain
   std::pair<double, bool> chain_gap{0, true}; // (value, in particle spacings)
-  std::string chain_centre;
+  std::string chain_center;
   std::pair<double, bool> contact_range{0, true}, lubrication_cutoff{0, true},
       lubrication_minimum{0, true};
   bool automatic_background = false, automatic_viscous_factor = false; // SPH: auto
@@ -256,17 +256,17 @@ void declare_particles(ParameterHandler& prm) {
                     "Cylinder centres \"x1,y1; x2,y2; ...\" [m]; empty: no cylinders");
   prm.declare_entry("chain cylinders", "0", Integer(0),
                     "If > 0 and centers is empty: a vertical chain of this many cylinders, "
-                    "centred at chain centre, surface gaps of chain gap particle spacings");
+                    "centred at chain center, surface gaps of chain gap particle spacings");
   prm.declare_entry("chain gap", "1", spacings_or_length_text,
                     "Initial gap between chain neighbours: a plain number is in particle "
                     "spacings dp (paper: 1 at a/dp = 18.75), or a length (e.g. 0.0667 mm)");
-  prm.declare_entry("chain centre", "", structured_text,
+  prm.declare_entry("chain center", "", structured_text,
                     "\"x, y\" centre of the generated chain [m]; empty = (L/2, H/2)");
   prm.declare_entry("density", default_text(defaults.density), quantity_with_unit,
                     "Cylinder density rho_s [kg/m^3]; 0 = neutrally buoyant (the fluid's)");
   prm.declare_entry("fixed", default_text(defaults.fixed), Bool(),
                     "Hold the cylinders at rest (fixed obstacles) instead of Newton-Euler");
-  prm.declare_entry("hold centres", default_text(defaults.hold_centres), Bool(),
+  prm.declare_entry("hold centers", default_text(defaults.hold_centers), Bool(),
                     "Hold the cylinders' centres at rest and let them turn as their torques "
                     "make them: the torque-free flow of the Stokes references (verify "
                     "stokes-chain)");
@@ -283,9 +283,9 @@ void parse_particles(ParameterHandler& prm, Scene& scene, GivenInputs& given) {
   scene.particles.density = quantity(prm, "Particles", "density", Dimension::density);
   given.chain_cylinders = static_cast<int>(prm.get_integer("chain cylinders"));
   given.chain_gap = spacings_or_length(prm, "Particles", "chain gap");
-  given.chain_centre = prm.get("chain centre");
+  given.chain_center = prm.get("chain center");
   scene.particles.fixed = prm.get_bool("fixed");
-  scene.particles.hold_centres = prm.get_bool("hold centres");
+  scene.particles.hold_centers = prm.get_bool("hold centers");
   scene.particles.angular_velocity =
       quantity(prm, "Particles", "angular velocity", Dimension::angular_frequency);
   if (scene.particles.susceptibility.size() == 1 && scene.particles.count() > 1)
@@ -661,10 +661,10 @@ void generate_chain(Scene& scene, const GivenInputs& given) {
   if (given.chain_gap.first < 0)
     throw InputError("Particles/chain gap must be >= 0 particle spacings");
   double cx = 0.5 * scene.domain.length, cy = 0.5 * scene.domain.height;
-  if (!given.chain_centre.empty()) {
-    const auto c = parse_centers(given.chain_centre);
+  if (!given.chain_center.empty()) {
+    const auto c = parse_centers(given.chain_center);
     if (c.size() != 1)
-      throw InputError("Particles/chain centre: expected one pair \"x, y\"");
+      throw InputError("Particles/chain center: expected one pair \"x, y\"");
     cx = c[0][0];
     cy = c[0][1];
   }
@@ -879,8 +879,8 @@ void validate_scene(const Scene& scene) {
 
   require(p.density >= 0, "Particles/density must be >= 0 kg/m^3 (0 = neutrally buoyant)");
   require(std::isfinite(p.angular_velocity), "Particles/angular velocity must be finite");
-  require(!(p.fixed && p.hold_centres),
-          "Particles/hold centres: the cylinders are already fixed (Particles/fixed = true)");
+  require(!(p.fixed && p.hold_centers),
+          "Particles/hold centers: the cylinders are already fixed (Particles/fixed = true)");
   require(p.angular_velocity == 0 || p.fixed,
           "Particles/angular velocity needs Particles/fixed = true (a free cylinder turns as "
           "its torque makes it)");

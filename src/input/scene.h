@@ -61,7 +61,7 @@ struct ParticleSettings {
   std::vector<std::array<double, 2>> centers; // cylinder centers [m]
   double density = 0.0;                       // rho_s [kg/m^3]; 0 = neutrally buoyant
   bool fixed = false;                         // held in place (fixed obstacles)
-  bool hold_centres = false;                  // centers held, rotation free (torque-free)
+  bool hold_centers = false;                  // centers held, rotation free (torque-free)
   double angular_velocity = 0.0; // fixed cylinders: prescribed rotation rate [1/s], ccw > 0
   std::size_t count() const { return centers.size(); }
 };

@@ -23,17 +23,17 @@ MagneticCoupling::MagneticCoupling(const Scene& scene)
 }
 
 const std::vector<sph::Load>&
-MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres, const double time) {
+MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centers, const double time) {
   ++requests_;
   if (!solver_)
     return loads_;
-  bool moved = solved_at_.size() != centres.size();
-  for (std::size_t k = 0; k < centres.size() && !moved; ++k)
+  bool moved = solved_at_.size() != centers.size();
+  for (std::size_t k = 0; k < centers.size() && !moved; ++k)
     moved =
-        std::hypot(centres[k][0] - solved_at_[k][0], centres[k][1] - solved_at_[k][1]) > threshold_;
+        std::hypot(centers[k][0] - solved_at_[k][0], centers[k][1] - solved_at_[k][1]) > threshold_;
   if (!moved)
     return loads_;
-  wrapped_ = centres;
+  wrapped_ = centers;
   for (auto& c : wrapped_)
     c[0] -= length_ * std::floor(c[0] / length_);
   const auto start = std::chrono::steady_clock::now();
@@ -63,7 +63,7 @@ MagneticCoupling::loads(const std::vector<std::array<double, 2>>& centres, const
   loads_ = std::move(report.loads);
   method_ = report.method;
   error_indicator_ = report.error_indicator;
-  solved_at_ = centres;
+  solved_at_ = centers;
   return loads_;
 }
 

@@ -27,7 +27,7 @@ public:
   bool active() const { return solver_ != nullptr; }
   /// Forces per cylinder at `centres` (x unwrapped; wrapped into [0, L) for the solver) at
   /// time `time` (for the solve log).
-  const std::vector<sph::Load>& loads(const std::vector<std::array<double, 2>>& centres,
+  const std::vector<sph::Load>& loads(const std::vector<std::array<double, 2>>& centers,
                                       double time = 0);
   /// One CSV row per solve in DIR/magnetic_solves.csv: when, the mesh decision and its cost,
   /// the error indicator and the largest change of a force since the previous solve.

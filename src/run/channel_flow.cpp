@@ -55,7 +55,7 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
     cylinders.push_back(
         sph::make_cylinder(c[0], c[1], scene.particles.radius, scene.cylinder_density()));
     cylinders.back().fixed = scene.particles.fixed;
-    cylinders.back().hold_centre = scene.particles.hold_centres;
+    cylinders.back().hold_center = scene.particles.hold_centers;
     if (scene.particles.fixed)
       cylinders.back().omega = scene.particles.angular_velocity;
   }

@@ -141,7 +141,7 @@ void CoupledRun::print_header() const {
     return;
   log_ << "  cylinders: " << cylinders_->count()
        << (scene_.particles.fixed          ? " (fixed)"
-           : scene_.particles.hold_centres ? " (centres held, turning freely)"
+           : scene_.particles.hold_centers ? " (centres held, turning freely)"
                                            : " (free)")
        << ", rho_s = " << scene_.cylinder_density()
        << " kg/m^3, magnetics: " << magnetic_.solver_name();
@@ -371,7 +371,7 @@ void CoupledRun::close_stress_bin(double t) {
   if (cylinders_->count() > 0)
     chain_observer_.record(t, flow_.walls.strain(t), flow_.cylinders.cylinders(), motions_,
                            ChannelFlow::first_cylinder_body, cylinders_->loads(),
-                           chain_shape(flow_.cylinders.cylinders(), cylinders_->initial_centres()),
+                           chain_shape(flow_.cylinders.cylinders(), cylinders_->initial_centers()),
                            cylinders_->smallest_current_gap(), magnetic_.solves());
   if (scene_.flow.mode == FlowMode::steady) {
     s.mean_stress.push_back(0.5 * (s.sigma_bottom.back() + s.sigma_top.back()));

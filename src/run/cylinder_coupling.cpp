@@ -33,11 +33,11 @@ CylinderCoupling::CylinderCoupling(const Scene& scene, const RunOptions& options
       count_(flow.cylinders.cylinders().size()),
       implicit_contact_(scene.contact.implicit && count_ > 0),
       monolithic_(scene.sph.monolithic_body_coupling && count_ > 0),
-      late_from_(0.5 * (options.load_average_from + average_end)), centres_(count_),
-      initial_centres_(count_), contact_(count_), loads_(count_), total_loads_(count_),
+      late_from_(0.5 * (options.load_average_from + average_end)), centers_(count_),
+      initial_centers_(count_), contact_(count_), loads_(count_), total_loads_(count_),
       body_velocities_(3 * count_, 0.0) {
   for (std::size_t k = 0; k < count_; ++k)
-    initial_centres_[k] = {{flow.cylinders.cylinders()[k].x, flow.cylinders.cylinders()[k].y}};
+    initial_centers_[k] = {{flow.cylinders.cylinders()[k].x, flow.cylinders.cylinders()[k].y}};
   contact_summary_.min_pair_gap = contact_summary_.min_wall_gap = INFINITY;
   implicit_bodies_.bodies.resize(count_);
   if (monolithic_)
@@ -57,21 +57,21 @@ sph::StepProblem CylinderCoupling::position_loads(double t,
   sph::StepProblem problem;
   const auto& cylinders = flow_.cylinders.cylinders();
   for (std::size_t k = 0; k < count_; ++k)
-    centres_[k] = {{cylinders[k].x, cylinders[k].y}};
-  contact_summary_ = sph::contact_forces(centres_, scene_.particles.radius, scene_.domain.length,
+    centers_[k] = {{cylinders[k].x, cylinders[k].y}};
+  contact_summary_ = sph::contact_forces(centers_, scene_.particles.radius, scene_.domain.length,
                                          scene_.domain.height, flow_.contact, contact_);
   magnetic_loads_ = nullptr;
   if (magnetic.active()) {
     dealii::TimerOutput::Scope scope(timer, magnetic_stage_name(magnetic));
     try {
-      magnetic_loads_ = &magnetic.loads(centres_, t);
+      magnetic_loads_ = &magnetic.loads(centers_, t);
     } catch (const std::exception& error) {
       // e.g. no valid mesh for this configuration: stop like an unstable run (the summary
       // and everything written so far are kept)
       problem = {false, magnetic_failure_message(error, smallest_current_gap(), flow_.spacing)};
     }
   }
-  sph::find_lubricated_gaps(centres_, scene_.particles.radius, scene_.domain.length,
+  sph::find_lubricated_gaps(centers_, scene_.particles.radius, scene_.domain.length,
                             scene_.domain.height, flow_.lubrication, lubricated_gaps_);
   film_loads(motions);
   if (implicit_contact_)
@@ -112,7 +112,7 @@ void CylinderCoupling::implicit_contact_load() {
     body_implicit_load_.resistance = film_load_.resistance; // capacity kept: no allocation
     body_implicit_load_.drive = film_load_.drive;
   }
-  sph::add_contact_resistance(centres_, scene_.particles.radius, scene_.domain.length,
+  sph::add_contact_resistance(centers_, scene_.particles.radius, scene_.domain.length,
                               scene_.domain.height, flow_.contact, dt_,
                               body_implicit_load_.resistance);
   for (std::size_t k = 0; k < count_; ++k) {
@@ -131,10 +131,10 @@ void CylinderCoupling::monolithic_rows() {
     const sph::RigidCylinder& c = cylinders[k];
     sph::ImplicitBody& body = implicit_bodies_.bodies[k];
     body.body = first_body + k;
-    body.free = {{!c.fixed && !c.hold_centre, !c.fixed && !c.hold_centre, !c.fixed}};
+    body.free = {{!c.fixed && !c.hold_center, !c.fixed && !c.hold_center, !c.fixed}};
     body.inertia = {{c.mass, c.mass, c.moment_of_inertia}};
     body.velocity = {
-        {c.fixed || c.hold_centre ? 0.0 : c.vx, c.fixed || c.hold_centre ? 0.0 : c.vy, c.omega}};
+        {c.fixed || c.hold_center ? 0.0 : c.vx, c.fixed || c.hold_center ? 0.0 : c.vy, c.omega}};
     const double magnetic_force_x = magnetic_loads_ ? (*magnetic_loads_)[k].force_x : 0.0;
     const double magnetic_force_y = magnetic_loads_ ? (*magnetic_loads_)[k].force_y : 0.0;
     const double magnetic_torque = magnetic_loads_ ? (*magnetic_loads_)[k].torque : 0.0;

@@ -53,7 +53,7 @@ public:
   }
   /// x force of the films on the bottom and top walls [N/m].
   const std::array<double, 2>& film_wall_force() const { return film_wall_force_; }
-  const std::vector<std::array<double, 2>>& initial_centres() const { return initial_centres_; }
+  const std::vector<std::array<double, 2>>& initial_centers() const { return initial_centers_; }
   long film_steps() const { return film_steps_; }
 
 private:
@@ -77,7 +77,7 @@ private:
   const double late_from_;      // start of the late half of the load average [s]
   long late_steps_ = 0;
 
-  std::vector<std::array<double, 2>> centres_, initial_centres_, contact_;
+  std::vector<std::array<double, 2>> centers_, initial_centers_, contact_;
   std::vector<CylinderLoads> loads_;
   std::vector<sph::Load> total_loads_;
   sph::ContactSummary contact_summary_;

@@ -145,7 +145,7 @@ JsonObject CoupledRun::summary(double t_final, const std::vector<double>& sigma)
 
 void CoupledRun::cylinder_summary(JsonObject& summary) {
   result_.cylinders = flow_.cylinders.cylinders();
-  result_.chain = chain_shape(result_.cylinders, cylinders_->initial_centres());
+  result_.chain = chain_shape(result_.cylinders, cylinders_->initial_centers());
   result_.smallest_gap = loop_.smallest_gap;
   result_.magnetic_solves = magnetic_.solves();
   result_.magnetic_time_s = magnetic_.solve_wall_time();

@@ -43,12 +43,12 @@ PRM
   || fail "geometry exit $?"
 png_ok "$dir/geometry.png"
 # chain of 3, radius 1 mm, gap 2 dp = 0.2 mm, centred at (L/2, H/2) = (5, 12.5) mm
-centres="$(cd "$(dirname "$script")" && "$python" -c "
+centers="$(cd "$(dirname "$script")" && "$python" -c "
 import magchain_plot as p
-c, dp = p.scene_centres(p.read_prm('$dir/chain.prm'))
+c, dp = p.scene_centers(p.read_prm('$dir/chain.prm'))
 print(' '.join(f'{x*1e3:.6f},{y*1e3:.6f}' for x, y in c), f'{dp*1e3:.6f}')")"
-[ "$centres" = "5.000000,10.300000 5.000000,12.500000 5.000000,14.700000 0.100000" ] \
-  || fail "chain centres: $centres"
+[ "$centers" = "5.000000,10.300000 5.000000,12.500000 5.000000,14.700000 0.100000" ] \
+  || fail "chain centres: $centers"
 
 # the same centres as the C++ scene (magchain forces prints them), Table 1 and SAOS cases
 if [ -x "$magchain" ]; then
@@ -58,7 +58,7 @@ if [ -x "$magchain" ]; then
       > "$dir/forces.csv" 2> /dev/null || fail "magchain forces $case"
     (cd "$(dirname "$script")" && "$python" -c "
 import csv, sys, magchain_plot as p
-c, _ = p.scene_centres(p.read_prm('$prm'))
+c, _ = p.scene_centers(p.read_prm('$prm'))
 rows = list(csv.DictReader(open('$dir/forces.csv')))
 ok = len(rows) == len(c) and all(abs(float(r['x']) - x) < 1e-9 and abs(float(r['y']) - y) < 1e-9
                                  for r, (x, y) in zip(rows, c))

@@ -24,30 +24,30 @@ struct Film {
   std::size_t n3 = 0;
   double r(std::size_t row, std::size_t column) const { return R[row * n3 + column]; }
 };
-Film film(const std::vector<std::array<double, 2>>& centres, double bottom_wall_velocity = 0) {
+Film film(const std::vector<std::array<double, 2>>& centers, double bottom_wall_velocity = 0) {
   sph::LubricationModel m;
   m.viscosity = 1;
   m.cutoff_gap = 1e30;
   m.minimum_gap = 1e-12;
   m.walls = true;
   std::vector<sph::LubricatedGap> gaps, narrow;
-  sph::find_lubricated_gaps(centres, a, L, H, m, gaps);
+  sph::find_lubricated_gaps(centers, a, L, H, m, gaps);
   for (const auto& g : gaps)
     if (g.gap < a)
       narrow.push_back(g);
   Film f;
-  f.n3 = 3 * centres.size();
-  sph::assemble_lubrication(narrow, centres.size(), bottom_wall_velocity, 0, f.R, f.drive);
+  f.n3 = 3 * centers.size();
+  sph::assemble_lubrication(narrow, centers.size(), bottom_wall_velocity, 0, f.R, f.drive);
   return f;
 }
 
-reference::ChannelResistance stokes(const std::vector<std::array<double, 2>>& centres) {
+reference::ChannelResistance stokes(const std::vector<std::array<double, 2>>& centers) {
   reference::ChainChannel channel;
   channel.radius = a;
   channel.height = H;
   channel.length = L;
   channel.viscosity = 1;
-  channel.centers = centres;
+  channel.centers = centers;
   reference::StokesChainOptions o;
   o.stokes.degree = 2;
   o.stokes.refinements = 1;
@@ -64,9 +64,9 @@ reference::ChannelResistance stokes(const std::vector<std::array<double, 2>>& ce
 // resistance is symmetric (reciprocal theorem).
 TEST(LubricationStokes, FilmAgainstStokesAtGap003) {
   const double h0 = 0.03 * a;
-  const auto pair_centres = reference::vertical_chain_centers(2, a, h0, L, H);
-  const auto pair = stokes(pair_centres);
-  const Film pf = film(pair_centres);
+  const auto pair_centers = reference::vertical_chain_centers(2, a, h0, L, H);
+  const auto pair = stokes(pair_centers);
+  const Film pf = film(pair_centers);
   // lower (0) and upper (1) cylinder, F = -R q on the lower one. Squeeze: lower +e_y/2,
   // upper -e_y/2; the film resists with c_n (R = a/2).
   const double stokes_squeeze = -(0.5 * pair.volume[1][1] - 0.5 * pair.volume[1][4]);
@@ -80,9 +80,9 @@ TEST(LubricationStokes, FilmAgainstStokesAtGap003) {
   EXPECT_NEAR(film_sliding, pi * std::sqrt(a / h0), 1e-12 * film_sliding);
   EXPECT_NEAR(stokes_sliding / film_sliding, 1.095, 0.003); // 1.09521
 
-  const std::vector<std::array<double, 2>> wall_centre = {{{0.5 * L, a + h0}}};
-  const auto wall = stokes(wall_centre);
-  const Film wf = film(wall_centre, 1);
+  const std::vector<std::array<double, 2>> wall_center = {{{0.5 * L, a + h0}}};
+  const auto wall = stokes(wall_center);
+  const Film wf = film(wall_center, 1);
   EXPECT_NEAR(wall.volume[1][1] / wf.r(1, 1), 1.0317, 0.002); // approach, 1.03166
   EXPECT_NEAR(wall.volume[0][0] / wf.r(0, 0), 0.9636, 0.002); // sliding, 0.96363
   // The bottom wall at u_x = 1 m/s (generalized slot 3): F_x = -R_03 = +2 c_t, the drive.

@@ -29,9 +29,9 @@ double force_unit() {
 }
 
 // Two equal cylinders at +-D/2 along y (par) or x (perp); returns F* on the one at +D/2.
-std::vector<MultipoleCylinder> pair(double centre_distance_over_radius, bool along_field,
+std::vector<MultipoleCylinder> pair(double center_distance_over_radius, bool along_field,
                                     double chi) {
-  const double half = 0.5 * centre_distance_over_radius * radius;
+  const double half = 0.5 * center_distance_over_radius * radius;
   if (along_field)
     return {{0, -half, chi}, {0, half, chi}};
   return {{-half, 0, chi}, {half, 0, chi}};
@@ -43,20 +43,20 @@ std::vector<MultipoleCylinder> pair(double centre_distance_over_radius, bool alo
 // the uniform field -i z gives -i K / (z - zc). Chains of images are generated until the strength
 // is negligible; the force then follows from the Maxwell stress on |z - z_B| = 1 (units a = 1,
 // H0 = 1, mu0 = 1). Returns F_x - i F_y on cylinder B.
-std::complex<double> image_dipole_force(std::complex<double> centre_a,
-                                        std::complex<double> centre_b, double contrast) {
+std::complex<double> image_dipole_force(std::complex<double> center_a,
+                                        std::complex<double> center_b, double contrast) {
   using complex = std::complex<double>;
   std::vector<complex> strengths{complex(0, -contrast), complex(0, -contrast)};
-  std::vector<complex> positions{centre_a, centre_b};
+  std::vector<complex> positions{center_a, center_b};
   complex last_in_a = strengths[0], last_in_b = strengths[1];
-  complex last_position_a = centre_a, last_position_b = centre_b;
+  complex last_position_a = center_a, last_position_b = center_b;
   for (int generation = 0; generation < 100000; ++generation) {
-    const complex offset_in_b = std::conj(last_position_a - centre_b);
-    const complex offset_in_a = std::conj(last_position_b - centre_a);
+    const complex offset_in_b = std::conj(last_position_a - center_b);
+    const complex offset_in_a = std::conj(last_position_b - center_a);
     const complex new_in_b = contrast * std::conj(last_in_a) / (offset_in_b * offset_in_b);
     const complex new_in_a = contrast * std::conj(last_in_b) / (offset_in_a * offset_in_a);
-    last_position_b = centre_b + 1.0 / offset_in_b;
-    last_position_a = centre_a + 1.0 / offset_in_a;
+    last_position_b = center_b + 1.0 / offset_in_b;
+    last_position_a = center_a + 1.0 / offset_in_a;
     last_in_a = new_in_a;
     last_in_b = new_in_b;
     strengths.push_back(new_in_a);
@@ -70,7 +70,7 @@ std::complex<double> image_dipole_force(std::complex<double> centre_a,
   complex conjugate_force = 0;
   for (int q = 0; q < points; ++q) {
     const complex normal = std::polar(1.0, 2 * pi * q / points);
-    const complex z = centre_b + normal;
+    const complex z = center_b + normal;
     complex derivative(0, -1);
     for (std::size_t i = 0; i < strengths.size(); ++i)
       derivative -= strengths[i] / ((z - positions[i]) * (z - positions[i]));
@@ -80,7 +80,7 @@ std::complex<double> image_dipole_force(std::complex<double> centre_a,
 }
 
 struct TableEntry {
-  double chi, centre_distance_over_radius;
+  double chi, center_distance_over_radius;
   bool along_field;
   double force_star; // |F*_y| (par) or F*_x (perp), as tabulated
   double half_unit;  // half a unit of the last tabulated digit
@@ -114,13 +114,13 @@ const std::vector<TableEntry> disputed_table_entries = {
 
 double force_star(const TableEntry& entry, const MultipoleOptions& options = {}) {
   const auto loads =
-      free_space_loads(pair(entry.centre_distance_over_radius, entry.along_field, entry.chi),
+      free_space_loads(pair(entry.center_distance_over_radius, entry.along_field, entry.chi),
                        radius, applied_field, vacuum_permeability, options);
   return entry.along_field ? -loads[1].force_y / force_unit() : loads[1].force_x / force_unit();
 }
 
 double image_force_star(const TableEntry& entry) {
-  const double half = 0.5 * entry.centre_distance_over_radius;
+  const double half = 0.5 * entry.center_distance_over_radius;
   const std::complex<double> a = entry.along_field ? std::complex<double>(0, -half) : -half;
   const std::complex<double> b = entry.along_field ? std::complex<double>(0, half) : half;
   const std::complex<double> conjugate_force = image_dipole_force(a, b, contrast_factor(entry.chi));
@@ -132,23 +132,23 @@ double image_force_star(const TableEntry& entry) {
 TEST(SingleCylinder, ExteriorPotentialIsUniformFieldMinusInducedDipole) {
   // With H = grad(phi): phi = H0 y (1 - K a^2 / r^2) outside (the induced 2D dipole reinforces
   // the field at the poles, H_y(0, a+) = H0 (1 + K)), and phi = (1 - K) H0 y inside.
-  const double centre_x = 0.003, centre_y = -0.002;
+  const double center_x = 0.003, center_y = -0.002;
   for (double chi : {0.5, 1.0, 1000.0}) {
     const double contrast = contrast_factor(chi);
-    const FreeSpaceMultipoleSolution solution({{centre_x, centre_y, chi}}, radius, applied_field,
+    const FreeSpaceMultipoleSolution solution({{center_x, center_y, chi}}, radius, applied_field,
                                               8);
     for (double r_over_a : {1.0 + 1e-9, 1.3, 2.0, 5.0})
       for (double angle : {0.1, 0.9, 2.0, 4.0}) {
         const double x = r_over_a * radius * std::cos(angle);
         const double y = r_over_a * radius * std::sin(angle);
         const double expected =
-            applied_field * (centre_y + y) - contrast * applied_field * y / (r_over_a * r_over_a);
-        EXPECT_NEAR(solution.potential(centre_x + x, centre_y + y), expected,
-                    1e-13 * applied_field * radius * (1 + std::abs(centre_y) / radius));
+            applied_field * (center_y + y) - contrast * applied_field * y / (r_over_a * r_over_a);
+        EXPECT_NEAR(solution.potential(center_x + x, center_y + y), expected,
+                    1e-13 * applied_field * radius * (1 + std::abs(center_y) / radius));
       }
     // Pole and equator of the cylinder, fluid side.
-    const auto pole = solution.field(centre_x, centre_y + radius * (1 + 1e-12));
-    const auto equator = solution.field(centre_x + radius * (1 + 1e-12), centre_y);
+    const auto pole = solution.field(center_x, center_y + radius * (1 + 1e-12));
+    const auto equator = solution.field(center_x + radius * (1 + 1e-12), center_y);
     EXPECT_NEAR(pole[1], applied_field * (1 + contrast), 1e-9 * applied_field);
     EXPECT_NEAR(equator[1], applied_field * (1 - contrast), 1e-9 * applied_field);
     EXPECT_GT(pole[1], applied_field);
@@ -183,7 +183,7 @@ TEST(TwoCylinders, ReproducesReferenceTable) {
     const double computed = force_star(entry);
     const double deviation = std::abs(computed - entry.force_star);
     EXPECT_LE(deviation, entry.half_unit * (1 + 1e-9))
-        << "chi " << entry.chi << " D/a " << entry.centre_distance_over_radius
+        << "chi " << entry.chi << " D/a " << entry.center_distance_over_radius
         << (entry.along_field ? " par" : " perp") << " computed " << computed;
     max_relative_error = std::max(max_relative_error, deviation / entry.force_star);
     max_in_half_units = std::max(max_in_half_units, deviation / entry.half_unit);
@@ -202,13 +202,13 @@ TEST(TwoCylinders, AgreesWithIndependentImageDipoleSolution) {
     const double computed = force_star(entry);
     const double images = image_force_star(entry);
     EXPECT_NEAR(computed, images, 1e-10 * images)
-        << "chi " << entry.chi << " D/a " << entry.centre_distance_over_radius;
+        << "chi " << entry.chi << " D/a " << entry.center_distance_over_radius;
     max_relative_error = std::max(max_relative_error, std::abs(computed / images - 1));
   }
   for (const TableEntry& entry : disputed_table_entries) {
     const double computed = force_star(entry);
     std::printf("[disputed entry] chi %g D/a %g %s: table %.6f, multipole %.9f, images %.9f\n",
-                entry.chi, entry.centre_distance_over_radius, entry.along_field ? "par" : "perp",
+                entry.chi, entry.center_distance_over_radius, entry.along_field ? "par" : "perp",
                 entry.force_star, computed, image_force_star(entry));
   }
   std::printf("[image dipoles] max relative difference %.2e\n", max_relative_error);
@@ -304,11 +304,11 @@ TEST(TwoCylinders, InterfaceConditionsHoldOnTheSurfaces) {
   const FreeSpaceMultipoleSolution solution =
       FreeSpaceMultipoleSolution::converged(pair(2 + 1 / 18.75, true, chi), radius, applied_field);
   double largest_field = 0, largest_jump = 0;
-  const double centre_y = 0.5 * (2 + 1 / 18.75) * radius;
+  const double center_y = 0.5 * (2 + 1 / 18.75) * radius;
   for (int q = 0; q < 97; ++q) {
     const double angle = 2 * pi * q / 97;
     const double normal_x = std::cos(angle), normal_y = std::sin(angle);
-    const double x = radius * normal_x, y = centre_y + radius * normal_y;
+    const double x = radius * normal_x, y = center_y + radius * normal_y;
     const auto outside = solution.exterior_field(x, y);
     const auto inside = solution.interior_field(1, x, y);
     const double normal_jump = (outside[0] * normal_x + outside[1] * normal_y) -
@@ -322,11 +322,11 @@ TEST(TwoCylinders, InterfaceConditionsHoldOnTheSurfaces) {
   EXPECT_LT(largest_jump, 1e-9 * largest_field);
   // The potential is continuous too.
   for (double angle : {-1.5, -1.0, 0.3, 2.0}) {
-    const double x = radius * std::cos(angle), y = centre_y + radius * std::sin(angle);
+    const double x = radius * std::cos(angle), y = center_y + radius * std::sin(angle);
     const double inside =
-        solution.potential(x * (1 - 1e-13), centre_y + (y - centre_y) * (1 - 1e-13));
+        solution.potential(x * (1 - 1e-13), center_y + (y - center_y) * (1 - 1e-13));
     const double outside =
-        solution.potential(x * (1 + 1e-13), centre_y + (y - centre_y) * (1 + 1e-13));
+        solution.potential(x * (1 + 1e-13), center_y + (y - center_y) * (1 + 1e-13));
     EXPECT_NEAR(inside, outside, 1e-9 * applied_field * radius);
   }
 }

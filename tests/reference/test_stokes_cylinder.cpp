@@ -138,13 +138,13 @@ TEST(StokesFixedCylinder, PoiseuilleDragEqualsTowedFluxByReciprocity) {
 // and Stokes reversibility with the fore-aft symmetry still forbids a lift.
 TEST(StokesFixedCylinder, SymmetriesAndTheFreeRotationTorque) {
   const double H = 8 * radius, L = H;
-  const auto centred = solve_fixed_cylinder(radius, H, L, 0.5 * H, 1, q(3, 1));
+  const auto centerd = solve_fixed_cylinder(radius, H, L, 0.5 * H, 1, q(3, 1));
   const auto free = solve_channel_cylinder(radius, H, L, 1, q(3, 1));
-  const double F = centred.poiseuille.force_x.volume, T = std::abs(free.walls_moving.volume);
-  EXPECT_NEAR(centred.shear.torque.volume / free.walls_moving.volume, 1, 1e-12);
-  EXPECT_LT(std::abs(centred.poiseuille.torque.volume), 1e-9 * F * radius);
-  EXPECT_LT(std::abs(centred.poiseuille.force_y.volume), 1e-9 * F);
-  EXPECT_LT(std::abs(centred.shear.force_x.volume), 1e-9 * T / radius);
+  const double F = centerd.poiseuille.force_x.volume, T = std::abs(free.walls_moving.volume);
+  EXPECT_NEAR(centerd.shear.torque.volume / free.walls_moving.volume, 1, 1e-12);
+  EXPECT_LT(std::abs(centerd.poiseuille.torque.volume), 1e-9 * F * radius);
+  EXPECT_LT(std::abs(centerd.poiseuille.force_y.volume), 1e-9 * F);
+  EXPECT_LT(std::abs(centerd.shear.force_x.volume), 1e-9 * T / radius);
   const auto off = solve_fixed_cylinder(radius, H, L, 0.5 * H - radius, 1, q(3, 1));
   EXPECT_LT(off.poiseuille.torque.volume, 0);
   EXPECT_LT(std::abs(off.poiseuille.force_y.volume), 1e-6 * F);

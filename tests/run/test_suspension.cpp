@@ -75,14 +75,14 @@ TEST(Suspension, FreeCylinderAtMidChannelSpinsWithTheShearAndDoesNotDrift) {
 }
 
 TEST(Suspension, HeldCentreStaysWhileTheCylinderTurnsFreely) {
-  // Particles/hold centres: off the centre line the flow drags a cylinder along x
+  // Particles/hold centers: off the centre line the flow drags a cylinder along x
   // (u = gdot (y - H/2) = 1 mm/s at y = H/2 + 0.8 a), but a held centre stays exactly where
   // it is while the cylinder turns as its torque makes it, with the shear (clockwise), at a
   // rate near the free cylinder's -gdot/2 (the spin-up takes a^2/nu, a few % of the run).
   std::string text = free_cylinder_scene(0.05, 0.5);
   text.replace(text.find("0.005, 0.005"), 12, "0.005, 0.006");
   const Scene scene =
-      read_scene_from_string(text + "subsection Particles\n  set hold centres = true\nend\n");
+      read_scene_from_string(text + "subsection Particles\n  set hold centers = true\nend\n");
   RunOptions options = quiet();
   options.load_average_from = 0; // the mean turning rate over the whole run
   const RunResult r = simulate(scene, options);

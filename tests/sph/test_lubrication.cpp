@@ -97,10 +97,10 @@ TEST(Lubrication, PairConservesMomentumAndIsFrameInvariant) {
     const double angle = M_PI * unit(random), gap = 0.05 * a * (1.5 + unit(random));
     const double d = 2 * a + gap;
     // Across the periodic boundary: the first centre near x = 0, the second near x = L.
-    const std::vector<std::array<double, 2>> centres = {
+    const std::vector<std::array<double, 2>> centers = {
         {{0.2 * a, 0.5 * H}}, {{0.2 * a - d * std::cos(angle) + L, 0.5 * H - d * std::sin(angle)}}};
     std::vector<LubricatedGap> gaps;
-    find_lubricated_gaps(centres, a, L, H, full_reynolds(), gaps);
+    find_lubricated_gaps(centers, a, L, H, full_reynolds(), gaps);
     ASSERT_EQ(gaps.size(), 1u);
     EXPECT_NEAR(gaps[0].gap, gap, 1e-12);
     Pair q;
@@ -134,10 +134,10 @@ TEST(Lubrication, SqueezeAndSlidingHaveTheReynoldsMagnitudes) {
   // Two cylinders one above the other, gap h0: approaching at V, the film pushes them apart
   // with c_n V; sliding past each other at U (no rotation), the film drags them with c_t U.
   const double h0 = 0.02 * a, L = 0.0125, H = 0.025;
-  const std::vector<std::array<double, 2>> centres = {{{0.5 * L, 0.5 * H + a + 0.5 * h0}},
+  const std::vector<std::array<double, 2>> centers = {{{0.5 * L, 0.5 * H + a + 0.5 * h0}},
                                                       {{0.5 * L, 0.5 * H - a - 0.5 * h0}}};
   std::vector<LubricatedGap> gaps;
-  find_lubricated_gaps(centres, a, L, H, full_reynolds(), gaps);
+  find_lubricated_gaps(centers, a, L, H, full_reynolds(), gaps);
   ASSERT_EQ(gaps.size(), 1u);
   const GapResistance c = reynolds_gap_resistance(eta, 0.5 * a, h0);
   Pair squeeze, slide;
@@ -219,11 +219,11 @@ TEST(Lubrication, ImplicitUpdateOfAStiffFilmDecaysWithoutRingingAndConservesMome
   LinearResistance film_load;
   double previous_approach = 4e-4;
   for (int step = 0; step < 5; ++step) {
-    std::vector<std::array<double, 2>> centres;
+    std::vector<std::array<double, 2>> centers;
     for (const auto& c : dynamics.cylinders())
-      centres.push_back({{c.x, c.y}});
+      centers.push_back({{c.x, c.y}});
     std::vector<LubricatedGap> gaps;
-    find_lubricated_gaps(centres, a, 0.0125, 0.025, film, gaps);
+    find_lubricated_gaps(centers, a, 0.0125, 0.025, film, gaps);
     assemble_lubrication(gaps, 2, 0, 0, film_load.resistance, film_load.drive);
     dynamics.advance(dt, no_other_load, displacements, 0, &film_load);
     const auto& c = dynamics.cylinders();

@@ -65,9 +65,9 @@ TEST(RigidCylinders, LeapFrogIsExactUnderConstantLoad) {
   // The motion handed to the fluid: centre wrapped into [0, L), velocity at t_n.
   std::vector<RigidMotion> motions;
   dynamics.motions_at_step(motions, 0);
-  EXPECT_GE(motions[0].centre_x, 0.0);
-  EXPECT_LT(motions[0].centre_x, 1.0);
-  EXPECT_NEAR(motions[0].centre_x, c.x - std::floor(c.x), 1e-12);
+  EXPECT_GE(motions[0].center_x, 0.0);
+  EXPECT_LT(motions[0].center_x, 1.0);
+  EXPECT_NEAR(motions[0].center_x, c.x - std::floor(c.x), 1e-12);
   EXPECT_NEAR(motions[0].velocity_x, ax * 300 * dt, 1e-12);
   EXPECT_NEAR(motions[0].angular_velocity, alpha * 300 * dt, 1e-12);
 }
@@ -94,11 +94,11 @@ TEST(ContactForce, ShapeRangeAndSymmetry) {
 
   // A pair across the periodic boundary x = 0 = L, oblique line of centres.
   const double a = 0.1, L = 1.0, H = 2.0;
-  const std::vector<std::array<double, 2>> centres = {{{0.02, 1.0}}, {{0.995 - 0.19, 1.1}}};
+  const std::vector<std::array<double, 2>> centers = {{{0.02, 1.0}}, {{0.995 - 0.19, 1.1}}};
   std::vector<std::array<double, 2>> forces;
   // Centre distance through the boundary: dx = 0.02 - (0.805 - 1) = 0.215, dy = -0.1.
   const ContactModel wide{0.05, 2.0, true};
-  const ContactSummary s = contact_forces(centres, a, L, H, wide, forces);
+  const ContactSummary s = contact_forces(centers, a, L, H, wide, forces);
   const double distance = std::hypot(0.215, 0.1), gap = distance - 2 * a;
   EXPECT_NEAR(s.min_pair_gap, gap, 1e-14);
   EXPECT_EQ(s.active_contacts, 1);
@@ -129,14 +129,14 @@ TEST(ContactForce, StopsAnAttractedPairBeforeContact) {
       0.02);
   const double mass = dynamics.cylinders()[0].mass;
   const double dt = 0.2 * std::sqrt(0.5 * mass / model.stiffness()); // the run's contact limit
-  std::vector<std::array<double, 2>> centres(2), forces;
+  std::vector<std::array<double, 2>> centers(2), forces;
   std::vector<RigidDisplacement> displacements;
   double smallest_gap = zeta;
   const double attraction = 0.25 * model.force_scale;
   for (int n = 0; n < 2000; ++n) {
     for (int k = 0; k < 2; ++k)
-      centres[k] = {{dynamics.cylinders()[k].x, dynamics.cylinders()[k].y}};
-    const ContactSummary s = contact_forces(centres, a, 0.02, 1.0, model, forces);
+      centers[k] = {{dynamics.cylinders()[k].x, dynamics.cylinders()[k].y}};
+    const ContactSummary s = contact_forces(centers, a, 0.02, 1.0, model, forces);
     smallest_gap = std::min(smallest_gap, s.min_pair_gap);
     dynamics.advance(dt,
                      {Load{forces[0][0], forces[0][1] + attraction, 0},
@@ -162,21 +162,21 @@ TEST(ContactForce, ImplicitContactHoldsTheEquilibriumGapAtTenTimesTheExplicitSte
                                    length);
     const double mass = dynamics.cylinders()[0].mass;
     const double dt = 10 * 0.2 * std::sqrt(0.5 * mass / model.stiffness());
-    std::vector<std::array<double, 2>> centres(2), forces;
+    std::vector<std::array<double, 2>> centers(2), forces;
     std::vector<RigidDisplacement> displacements;
     LinearResistance load;
     smallest_gap = zeta;
     const double attraction = 0.25 * model.force_scale;
     for (int n = 0; n < 400; ++n) {
       for (int k = 0; k < 2; ++k)
-        centres[k] = {{dynamics.cylinders()[k].x, dynamics.cylinders()[k].y}};
-      const ContactSummary s = contact_forces(centres, a, length, 1.0, model, forces);
+        centers[k] = {{dynamics.cylinders()[k].x, dynamics.cylinders()[k].y}};
+      const ContactSummary s = contact_forces(centers, a, length, 1.0, model, forces);
       smallest_gap = std::min(smallest_gap, s.min_pair_gap);
       final_gap = s.min_pair_gap;
       if (implicit) {
         load.resistance.assign(36, 0.0);
         load.drive = {forces[0][0], forces[0][1], 0, forces[1][0], forces[1][1], 0};
-        add_contact_resistance(centres, a, length, 1.0, model, dt, load.resistance);
+        add_contact_resistance(centers, a, length, 1.0, model, dt, load.resistance);
         dynamics.advance(dt, {Load{0, attraction, 0}, Load{0, -attraction, 0}}, displacements, 0,
                          &load);
       } else {
@@ -478,7 +478,7 @@ TEST(FluidBodyCoupling, MonolithicGhostVelocitiesMirrorTheSolvedBodyMotion) {
   const ParticleArrays& p = channel.solver->particles();
   const double kick = 0.5 * dt; // the first step's half kick
   const WendlandC2 kernel(h);
-  const double L = channel.length, cx = motions[2].centre_x, cy = motions[2].centre_y;
+  const double L = channel.length, cx = motions[2].center_x, cy = motions[2].center_y;
   auto periodic = [L](double dx) { return dx - L * std::round(dx / L); };
   auto rigid = [&](double x, double y) { // v_b at the new body velocity
     const double rx = periodic(x - cx), ry = y - cy;
@@ -585,8 +585,8 @@ double co_rotation_torque(double particles_per_radius) {
     }
   const auto solver = channel_solver(lattice, info, std::move(p), eta, 0.2);
   std::vector<RigidMotion> motions(3);
-  motions[2].centre_x = L / 2;
-  motions[2].centre_y = H / 2;
+  motions[2].center_x = L / 2;
+  motions[2].center_y = H / 2;
   motions[2].angular_velocity = 1;
   EXPECT_TRUE(solver->evaluate(motions).ok);
   return solver->body_loads()[2].torque + laplacian_traction_torque_correction(eta, a, 1.0);
@@ -633,7 +633,7 @@ TEST(FluidBodyCoupling, WallTractionActsAtTheWallSurface) {
   const auto solver = channel_solver(lattice, info, std::move(p), eta, 0.2);
   std::vector<RigidMotion> motions(2);
   const double D = 0.002;
-  motions[0].centre_y = -D;
+  motions[0].center_y = -D;
   motions[1].velocity_x = gdot * H;
   ASSERT_TRUE(solver->evaluate(motions).ok);
   const BodyLoad& bottom = solver->body_loads()[0];

@@ -160,8 +160,8 @@ TEST(SPHInterfaceFormulation, FieldInOneSpacingGapsMatchesFE) {
     int samples = 0;
     for (const auto& q : c.grid.samples) {
       int close = 0;
-      for (const auto& centre : c3)
-        close += std::hypot(q.x - centre[0], q.y - centre[1]) - a < dp;
+      for (const auto& center : c3)
+        close += std::hypot(q.x - center[0], q.y - center[1]) - a < dp;
       if (q.region != 0 || close < 2)
         continue;
       ASSERT_TRUE(q.valid);

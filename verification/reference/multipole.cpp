@@ -24,9 +24,9 @@ double contrast_factor(double susceptibility) {
 
 // Dimensionless regular-field coefficient e_km (units H0 a) of the applied potential -i H0 z
 // about the centre z_k (scaled by a): -i z_k for m = 0, -i for m = 1.
-complex applied_regular_coefficient(complex centre, int m) {
+complex applied_regular_coefficient(complex center, int m) {
   if (m == 0)
-    return -imaginary_unit * centre;
+    return -imaginary_unit * center;
   if (m == 1)
     return -imaginary_unit;
   return 0;
@@ -55,11 +55,11 @@ FreeSpaceMultipoleSolution::FreeSpaceMultipoleSolution(std::vector<MultipoleCyli
   for (const auto& cylinder : cylinders_) {
     if (!(cylinder.susceptibility > -1))
       throw std::invalid_argument("multipole: susceptibility must be > -1 (beta > 0)");
-    centres_.emplace_back(cylinder.x / radius, cylinder.y / radius);
+    centers_.emplace_back(cylinder.x / radius, cylinder.y / radius);
   }
   for (int k = 0; k < cylinder_count; ++k)
     for (int j = 0; j < k; ++j)
-      if (std::abs(centres_[k] - centres_[j]) <= 2)
+      if (std::abs(centers_[k] - centers_[j]) <= 2)
         throw std::invalid_argument("multipole: cylinders " + std::to_string(j) + " and " +
                                     std::to_string(k) + " overlap or touch");
 
@@ -83,7 +83,7 @@ FreeSpaceMultipoleSolution::FreeSpaceMultipoleSolution(std::vector<MultipoleCyli
     for (int j = 0; j < cylinder_count; ++j) {
       if (j == k)
         continue;
-      const complex rho = 1.0 / (centres_[k] - centres_[j]);
+      const complex rho = 1.0 / (centers_[k] - centers_[j]);
       for (int n = 1; n <= M; ++n) {
         complex reexpansion = std::pow(rho, n); // binom(n-1, 0) rho^n, m = 0
         const int column = 2 * (j * M + n - 1);
@@ -115,11 +115,11 @@ FreeSpaceMultipoleSolution::FreeSpaceMultipoleSolution(std::vector<MultipoleCyli
   for (int k = 0; k < cylinder_count; ++k) {
     complex* regular = &regular_[k * regular_stride];
     for (int m = 0; m <= M + 1; ++m)
-      regular[m] = applied_regular_coefficient(centres_[k], m);
+      regular[m] = applied_regular_coefficient(centers_[k], m);
     for (int j = 0; j < cylinder_count; ++j) {
       if (j == k)
         continue;
-      const complex rho = 1.0 / (centres_[k] - centres_[j]);
+      const complex rho = 1.0 / (centers_[k] - centers_[j]);
       for (int n = 1; n <= M; ++n) {
         const complex coefficient = exterior_[j * M + n - 1];
         complex reexpansion = std::pow(rho, n);
@@ -193,8 +193,8 @@ complex FreeSpaceMultipoleSolution::exterior_derivative(complex z_scaled) const 
   // w'(z) = -i - sum_j t_j^2 sum_n n c_jn t_j^(n-1), t_j = 1/(z - z_j)  (units H0)
   const int M = order_;
   complex derivative = -imaginary_unit;
-  for (std::size_t j = 0; j < centres_.size(); ++j) {
-    const complex t = 1.0 / (z_scaled - centres_[j]);
+  for (std::size_t j = 0; j < centers_.size(); ++j) {
+    const complex t = 1.0 / (z_scaled - centers_[j]);
     complex horner = 0;
     for (int n = M; n >= 1; --n)
       horner = horner * t + static_cast<double>(n) * exterior_[j * M + n - 1];
@@ -206,7 +206,7 @@ complex FreeSpaceMultipoleSolution::exterior_derivative(complex z_scaled) const 
 complex FreeSpaceMultipoleSolution::interior_derivative(int cylinder, complex z_scaled) const {
   // w'(z) = sum_m m d_km u^(m-1), d_km = e_km + conj(c_km) (R1), u = z - z_k   (units H0)
   const int M = order_;
-  const complex u = z_scaled - centres_[cylinder];
+  const complex u = z_scaled - centers_[cylinder];
   const complex* regular = &regular_[cylinder * (M + 2)];
   complex horner = 0;
   for (int m = M; m >= 1; --m) {
@@ -230,8 +230,8 @@ std::array<double, 2> FreeSpaceMultipoleSolution::interior_field(int cylinder, d
 
 std::array<double, 2> FreeSpaceMultipoleSolution::field(double x, double y) const {
   const complex z_scaled = complex(x, y) / radius_;
-  for (std::size_t k = 0; k < centres_.size(); ++k)
-    if (std::abs(z_scaled - centres_[k]) < 1)
+  for (std::size_t k = 0; k < centers_.size(); ++k)
+    if (std::abs(z_scaled - centers_[k]) < 1)
       return interior_field(static_cast<int>(k), x, y);
   return exterior_field(x, y);
 }
@@ -239,8 +239,8 @@ std::array<double, 2> FreeSpaceMultipoleSolution::field(double x, double y) cons
 double FreeSpaceMultipoleSolution::potential(double x, double y) const {
   const int M = order_;
   const complex z_scaled = complex(x, y) / radius_;
-  for (std::size_t k = 0; k < centres_.size(); ++k) {
-    const complex u = z_scaled - centres_[k];
+  for (std::size_t k = 0; k < centers_.size(); ++k) {
+    const complex u = z_scaled - centers_[k];
     if (std::abs(u) < 1) {
       // Interior series; d_k0 = e_k0 makes phi continuous (c has no n = 0 term).
       const complex* regular = &regular_[k * (M + 2)];
@@ -251,8 +251,8 @@ double FreeSpaceMultipoleSolution::potential(double x, double y) const {
     }
   }
   complex potential = -imaginary_unit * z_scaled;
-  for (std::size_t j = 0; j < centres_.size(); ++j) {
-    const complex t = 1.0 / (z_scaled - centres_[j]);
+  for (std::size_t j = 0; j < centers_.size(); ++j) {
+    const complex t = 1.0 / (z_scaled - centers_[j]);
     complex horner = 0;
     for (int n = M; n >= 1; --n)
       horner = horner * t + exterior_[j * M + n - 1];
@@ -268,10 +268,10 @@ std::vector<MultipoleLoad> FreeSpaceMultipoleSolution::loads(double mu0, double 
     throw std::invalid_argument("multipole: force contour must lie in the fluid (r >= a)");
   const int points = quadrature_points > 0 ? quadrature_points : 2 * order_ + 64;
   const double scale = mu0 * applied_field_ * applied_field_ * radius_; // mu0 H0^2 a
-  std::vector<MultipoleLoad> result(centres_.size());
-  for (std::size_t k = 0; k < centres_.size(); ++k) {
-    for (std::size_t j = 0; j < centres_.size(); ++j)
-      if (j != k && std::abs(centres_[j] - centres_[k]) <= contour + 1)
+  std::vector<MultipoleLoad> result(centers_.size());
+  for (std::size_t k = 0; k < centers_.size(); ++k) {
+    for (std::size_t j = 0; j < centers_.size(); ++j)
+      if (j != k && std::abs(centers_[j] - centers_[k]) <= contour + 1)
         throw std::invalid_argument("multipole: force contour cuts a neighbouring cylinder");
     // (R3): F_x - i F_y = (1/2) r sum_q w'^2 n_q dtheta;  torque = -(1/2) Im sum_q u^2 w'^2 dtheta
     complex conjugate_force = 0;
@@ -280,7 +280,7 @@ std::vector<MultipoleLoad> FreeSpaceMultipoleSolution::loads(double mu0, double 
     for (int q = 0; q < points; ++q) {
       const complex normal = std::polar(1.0, q * step);
       const complex u = contour * normal;
-      const complex derivative = exterior_derivative(centres_[k] + u);
+      const complex derivative = exterior_derivative(centers_[k] + u);
       const complex squared = derivative * derivative;
       conjugate_force += squared * u;
       torque -= (u * u * squared).imag();
@@ -295,8 +295,8 @@ std::vector<MultipoleLoad> FreeSpaceMultipoleSolution::loads(double mu0, double 
 std::vector<MultipoleLoad> FreeSpaceMultipoleSolution::loads_from_residues(double mu0) const {
   const int M = order_;
   const double scale = mu0 * applied_field_ * applied_field_ * radius_;
-  std::vector<MultipoleLoad> result(centres_.size());
-  for (std::size_t k = 0; k < centres_.size(); ++k) {
+  std::vector<MultipoleLoad> result(centers_.size());
+  for (std::size_t k = 0; k < centers_.size(); ++k) {
     complex sum = 0;
     for (int n = 1; n <= M; ++n)
       sum += static_cast<double>(n) * (n + 1) * exterior_[k * M + n - 1] *
@@ -309,7 +309,7 @@ std::vector<MultipoleLoad> FreeSpaceMultipoleSolution::loads_from_residues(doubl
 }
 
 std::complex<double> FreeSpaceMultipoleSolution::exterior_coefficient(int cylinder, int n) const {
-  if (cylinder < 0 || cylinder >= static_cast<int>(centres_.size()) || n < 1 || n > order_)
+  if (cylinder < 0 || cylinder >= static_cast<int>(centers_.size()) || n < 1 || n > order_)
     throw std::out_of_range("multipole: coefficient index out of range");
   return exterior_[cylinder * order_ + n - 1] * applied_field_ * radius_;
 }

@@ -104,7 +104,7 @@ private:
   std::complex<double> interior_derivative(int cylinder, std::complex<double> z_scaled) const;
 
   std::vector<MultipoleCylinder> cylinders_;
-  std::vector<std::complex<double>> centres_; // z_k / a
+  std::vector<std::complex<double>> centers_; // z_k / a
   double radius_;
   double applied_field_;
   int order_;

@@ -37,18 +37,18 @@ constexpr types::manifold_id circle_manifold_id = 0, tfi_manifold_id = 1;
 // (hanging nodes), so that the first layer is about as thick (a / 2^refinements) as in the
 // 2a/H = 0.25 mesh whatever the confinement; then everything is refined globally.
 void make_channel_mesh(Triangulation<2>& triangulation, double a, double H, double L,
-                       double centre_y, unsigned int refinements) {
+                       double center_y, unsigned int refinements) {
   const double half = 0.25 * std::min(H, L);
   if (!(half > a))
     throw std::invalid_argument("channel mesh: needs min(L, H) > 4 a");
-  const double pad_bottom = centre_y - half, pad_top = H - centre_y - half, pad_x = 0.5 * L - half;
+  const double pad_bottom = center_y - half, pad_top = H - center_y - half, pad_x = 0.5 * L - half;
   // A pad thinner than a tenth of the square would give sliver cells.
   if (!(pad_bottom > 0.1 * half && pad_top > 0.1 * half))
     throw std::invalid_argument("channel mesh: the cylinder centre is too close to a wall "
                                 "(needs min(y_c, H - y_c) > 1.1 min(L, H) / 4)");
-  const Point<2> centre(0.5 * L, centre_y);
+  const Point<2> center(0.5 * L, center_y);
   GridGenerator::plate_with_a_hole(triangulation, a, half, pad_bottom, pad_top, pad_x, pad_x,
-                                   centre, circle_manifold_id, tfi_manifold_id);
+                                   center, circle_manifold_id, tfi_manifold_id);
   const double tolerance = 1e-9 * std::max(H, L);
   for (const auto& face : triangulation.active_face_iterators())
     if (face->at_boundary()) {
@@ -66,7 +66,7 @@ void make_channel_mesh(Triangulation<2>& triangulation, double a, double H, doub
     }
   // The circle is carried by a SphericalManifold; the transfinite interpolation between it
   // and the square is rebuilt on top of it.
-  triangulation.set_manifold(circle_manifold_id, SphericalManifold<2>(centre));
+  triangulation.set_manifold(circle_manifold_id, SphericalManifold<2>(center));
   TransfiniteInterpolationManifold<2> tfi;
   tfi.initialize(triangulation);
   triangulation.set_manifold(tfi_manifold_id, tfi);
@@ -97,7 +97,7 @@ void make_channel_mesh(Triangulation<2>& triangulation, double a, double H, doub
   for (int k = 0; k < rings; ++k) {
     const double reach = a + (half - a) * std::pow(0.5, k);
     for (const auto& cell : triangulation.active_cell_iterators())
-      if ((cell->center() - centre).norm() < reach)
+      if ((cell->center() - center).norm() < reach)
         cell->set_refine_flag();
     triangulation.execute_coarsening_and_refinement();
   }
@@ -106,9 +106,9 @@ void make_channel_mesh(Triangulation<2>& triangulation, double a, double H, doub
 
 // The channel's rigid boundaries, in this order: the cylinder (index 0), the bottom (1) and
 // the top (2) wall; periodic in x.
-StokesSolver channel_solver(Triangulation<2>& triangulation, const Point<2>& centre,
+StokesSolver channel_solver(Triangulation<2>& triangulation, const Point<2>& center,
                             double viscosity, const StokesOptions& options) {
-  return StokesSolver(triangulation, {{cylinder_id, centre}, {bottom_id, centre}, {top_id, centre}},
+  return StokesSolver(triangulation, {{cylinder_id, center}, {bottom_id, center}, {top_id, center}},
                       viscosity, options, std::make_pair(left_id, right_id));
 }
 
@@ -126,8 +126,8 @@ StokesCylinderResult solve_channel_cylinder(double radius, double height, double
     throw std::invalid_argument("solve_channel_cylinder: needs H, L > 4 a");
   Triangulation<2> triangulation;
   make_channel_mesh(triangulation, radius, height, length, 0.5 * height, options.refinements);
-  const Point<2> centre(0.5 * length, 0.5 * height);
-  StokesSolver solver = channel_solver(triangulation, centre, viscosity, options);
+  const Point<2> center(0.5 * length, 0.5 * height);
+  StokesSolver solver = channel_solver(triangulation, center, viscosity, options);
   const double gdot = 1, U = 0.5 * gdot * height;
   const BoundaryMotion walls = channel_motion({}, -U, U), turning = channel_motion({0, 0, 1}, 0, 0);
   const auto solved = solver.solve({walls, turning});
@@ -143,15 +143,15 @@ StokesCylinderResult solve_channel_cylinder(double radius, double height, double
 }
 
 FixedCylinderResult solve_fixed_cylinder(double radius, double height, double length,
-                                         double centre_y, double viscosity,
+                                         double center_y, double viscosity,
                                          const StokesOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (!(4 * radius < height && 4 * radius < length))
     throw std::invalid_argument("solve_fixed_cylinder: needs H, L > 4 a");
   Triangulation<2> triangulation;
-  make_channel_mesh(triangulation, radius, height, length, centre_y, options.refinements);
-  const Point<2> centre(0.5 * length, centre_y);
-  StokesSolver solver = channel_solver(triangulation, centre, viscosity, options);
+  make_channel_mesh(triangulation, radius, height, length, center_y, options.refinements);
+  const Point<2> center(0.5 * length, center_y);
+  StokesSolver solver = channel_solver(triangulation, center, viscosity, options);
   const double gdot = 1, U = 0.5 * gdot * height;
   const BoundaryMotion shear = channel_motion({}, -U, U), towed = channel_motion({1, 0, 0}, 0, 0);
   BoundaryMotion poiseuille = channel_motion({}, 0, 0);
@@ -213,16 +213,16 @@ double free_rotation_ratio(double confinement_2a_over_H, double length_over_H,
 AnnulusResult solve_annulus(double inner_radius, double outer_radius, double viscosity,
                             double omega_inner, double omega_outer, const StokesOptions& options) {
   Triangulation<2> triangulation;
-  const Point<2> centre(0, 0);
-  GridGenerator::hyper_shell(triangulation, centre, inner_radius, outer_radius, 0, true);
+  const Point<2> center(0, 0);
+  GridGenerator::hyper_shell(triangulation, center, inner_radius, outer_radius, 0, true);
   for (const auto& face : triangulation.active_face_iterators())
     if (face->at_boundary())
       face->set_boundary_id(
           face->center().norm() < 0.5 * (inner_radius + outer_radius) ? cylinder_id : bottom_id);
   triangulation.set_all_manifold_ids(0);
-  triangulation.set_manifold(0, SphericalManifold<2>(centre));
+  triangulation.set_manifold(0, SphericalManifold<2>(center));
   triangulation.refine_global(options.refinements);
-  StokesSolver solver(triangulation, {{cylinder_id, centre}, {bottom_id, centre}}, viscosity,
+  StokesSolver solver(triangulation, {{cylinder_id, center}, {bottom_id, center}}, viscosity,
                       options, std::nullopt);
   const BoundaryMotion motion{{{0, 0, omega_inner}, {0, 0, omega_outer}}, 0};
   AnnulusResult r;

@@ -84,7 +84,7 @@ struct FixedCylinderResult {
 };
 /// Needs H, L > 4a and min(y_c, H - y_c) > 1.1 min(L, H) / 4 (mesh, see make_channel_mesh).
 FixedCylinderResult solve_fixed_cylinder(double radius, double height, double length,
-                                         double centre_y, double viscosity,
+                                         double center_y, double viscosity,
                                          const StokesOptions& options);
 
 /// Faxen (1946) for a cylinder translating at speed U midway between two plane walls a

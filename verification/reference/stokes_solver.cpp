@@ -28,18 +28,18 @@ namespace {
 // u = (u_x, u_y) + omega e_z x (x - c), p component 0 (masked out anyway).
 class RigidVelocity : public Function<2> {
 public:
-  RigidVelocity(const Point<2>& centre, const RigidMotion& motion)
-      : Function<2>(3), centre_(centre), motion_(motion) {}
+  RigidVelocity(const Point<2>& center, const RigidMotion& motion)
+      : Function<2>(3), center_(center), motion_(motion) {}
   double value(const Point<2>& x, const unsigned int component) const override {
     if (component == 0)
-      return motion_.u_x - motion_.omega * (x[1] - centre_[1]);
+      return motion_.u_x - motion_.omega * (x[1] - center_[1]);
     if (component == 1)
-      return motion_.u_y + motion_.omega * (x[0] - centre_[0]);
+      return motion_.u_y + motion_.omega * (x[0] - center_[0]);
     return 0;
   }
 
 private:
-  Point<2> centre_;
+  Point<2> center_;
   RigidMotion motion_;
 };
 
@@ -167,7 +167,7 @@ void StokesSolver::make_constraints(const BoundaryMotion& motion,
   const ComponentMask velocity_mask = fe_.component_mask(FEValuesExtractors::Vector(0));
   for (std::size_t b = 0; b < boundaries_.size(); ++b)
     VectorTools::interpolate_boundary_values(mapping_, dof_handler_, boundaries_[b].id,
-                                             RigidVelocity(boundaries_[b].centre, motion.rigid[b]),
+                                             RigidVelocity(boundaries_[b].center, motion.rigid[b]),
                                              constraints, velocity_mask);
   // Velocity is prescribed on every non-periodic boundary, so p is fixed up to a constant
   // (which exerts no force or torque): pin one pressure DoF that nothing else constrains.
@@ -218,7 +218,7 @@ StokesLoad StokesSolver::load(const Vector<double>& solution, std::size_t b,
           sigma[0][0] -= p[q];
           sigma[1][1] -= p[q];
           const Tensor<1, 2> traction = -(sigma * face_values.normal_vector(q));
-          const Tensor<1, 2> r = face_values.quadrature_point(q) - boundary.centre;
+          const Tensor<1, 2> r = face_values.quadrature_point(q) - boundary.center;
           const double ds = face_values.JxW(q);
           l.force_x.boundary += traction[0] * ds;
           l.force_y.boundary += traction[1] * ds;
@@ -238,7 +238,7 @@ StokesLoad StokesSolver::load(const Vector<double>& solution, std::size_t b,
   auto reaction = [&](const RigidMotion& test_motion) {
     std::map<types::global_dof_index, double> values;
     VectorTools::interpolate_boundary_values(mapping_, dof_handler_, boundary.id,
-                                             RigidVelocity(boundary.centre, test_motion), values,
+                                             RigidVelocity(boundary.center, test_motion), values,
                                              fe_.component_mask(velocity));
     Vector<double> test(dof_handler_.n_dofs());
     for (const auto& [dof, value] : values)

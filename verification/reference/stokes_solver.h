@@ -36,7 +36,7 @@ namespace magchain::reference {
 /// A boundary that moves rigidly: its boundary id and the centre of its rotation and torque.
 struct RigidBoundary {
   dealii::types::boundary_id id;
-  dealii::Point<2> centre;
+  dealii::Point<2> center;
 };
 
 /// u = (u_x, u_y) + omega e_z x (x - c).

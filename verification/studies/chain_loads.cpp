@@ -55,11 +55,11 @@ std::vector<LoadCase> load_cases(bool quick) {
   return cases;
 }
 
-std::string centres_setting(const std::vector<std::array<double, 2>>& centres) {
+std::string centers_setting(const std::vector<std::array<double, 2>>& centers) {
   std::ostringstream s;
   s.precision(12);
-  for (std::size_t k = 0; k < centres.size(); ++k)
-    s << (k ? "; " : "") << centres[k][0] << "," << centres[k][1];
+  for (std::size_t k = 0; k < centers.size(); ++k)
+    s << (k ? "; " : "") << centers[k][0] << "," << centers[k][1];
   return s.str();
 }
 
@@ -115,8 +115,8 @@ RunResult run_case(const LoadCase& c, const Reference& ref, double end_strain) {
                    {"Magnetics/Mason number=inf", "Particles/chain cylinders=0",
                     "Time/end strain=" + ResultsTable::number(end_strain),
                     "Rheology/steady tolerance=1e-12", // the window is the last 0.5 strain
-                    c.mode == Mode::held ? "Particles/fixed=true" : "Particles/hold centres=true",
-                    "Particles/centers=" + centres_setting(ref.channel.centers),
+                    c.mode == Mode::held ? "Particles/fixed=true" : "Particles/hold centers=true",
+                    "Particles/centers=" + centers_setting(ref.channel.centers),
                     "SPH/particles per radius=" + ResultsTable::number(c.a_over_dp),
                     "SPH/threads=1"});
   const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
@@ -196,7 +196,7 @@ std::string study_notes(const Reference& ref, double end_strain) {
   return "cases/table1_chain8.prm with the chain straight, tilted " + N::number(tilt_deg) +
          " deg from the vertical (top end towards +x), surface gaps a/18.75, no field; mode "
          "held: no cylinder moves (Particles/fixed), turning: the centres held, the cylinders "
-         "turning freely (Particles/hold centres; Stokes: the torque-free flow), from the "
+         "turning freely (Particles/hold centers; Stokes: the torque-free flow), from the "
          "linear-shear start to gdot t = " +
          N::number(end_strain) +
          " (no steady-state stop); SPH loads: the mean over every step of the last " +

@@ -122,12 +122,12 @@ int run_free_cylinder(const StudyOptions& options) {
     const auto& c = cases[k];
     const double size = c.cell_over_a * a;
     const std::string size_text = ResultsTable::number(size, 12);
-    const std::string centre = ResultsTable::number(0.5 * size, 12);
+    const std::string center = ResultsTable::number(0.5 * size, 12);
     const Scene scene = read_scene(
         "cases/free_cylinder_shear.prm",
         {"SPH/particles per radius=" + ResultsTable::number(c.a_over_dp),
          "Domain/length=" + size_text, "Domain/height=" + size_text,
-         "Particles/centers=" + centre + "," + centre, "SPH/threads=1",
+         "Particles/centers=" + center + "," + center, "SPH/threads=1",
          "Time/end strain=" + ResultsTable::number(end_strain),
          "SPH/background pressure=" + ResultsTable::number(c.background_pressure),
          std::string("SPH/transport velocity=") + (c.transport_velocity ? "on" : "off"),

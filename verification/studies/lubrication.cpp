@@ -66,7 +66,7 @@ struct Component {
   bool torque = false;
 };
 
-std::vector<std::array<double, 2>> centres_of(const Configuration& c, double gap) {
+std::vector<std::array<double, 2>> centers_of(const Configuration& c, double gap) {
   if (c.name == "pair")
     return reference::vertical_chain_centers(2, a, gap, L, H, c.tilt_deg * pi / 180);
   return {{{0.5 * L, a + gap}}};
@@ -139,7 +139,7 @@ std::vector<double> stokes_load(const std::vector<std::vector<double>>& R, const
 // study (h < a) is kept: with h_c = infinity the formula would also be applied to the wide
 // gaps to the far walls (7.9 a, 17.6 a), where it is no lubrication (for the pair at
 // h0 = 0.3 a their films would add 1 % to the squeeze force).
-std::vector<double> lubrication_load(const std::vector<std::array<double, 2>>& centres,
+std::vector<double> lubrication_load(const std::vector<std::array<double, 2>>& centers,
                                      const Mode& mode) {
   sph::LubricationModel model;
   model.viscosity = eta;
@@ -147,11 +147,11 @@ std::vector<double> lubrication_load(const std::vector<std::array<double, 2>>& c
   model.minimum_gap = 1e-12;
   model.walls = true;
   std::vector<sph::LubricatedGap> gaps;
-  sph::find_lubricated_gaps(centres, a, L, H, model, gaps);
+  sph::find_lubricated_gaps(centers, a, L, H, model, gaps);
   gaps.erase(std::remove_if(gaps.begin(), gaps.end(),
                             [](const sph::LubricatedGap& g) { return g.gap >= a; }),
              gaps.end());
-  const std::size_t n = centres.size();
+  const std::size_t n = centers.size();
   // R row-major (3N x 3N); load starts as the drive
   std::vector<double> R, load;
   sph::assemble_lubrication(gaps, n, mode.bottom_wall_velocity, 0, R, load);
@@ -186,7 +186,7 @@ reference::ChannelResistance solve(const Configuration& c, double gap_over_a, co
   channel.height = H;
   channel.length = L;
   channel.viscosity = eta;
-  channel.centers = centres_of(c, gap_over_a * a);
+  channel.centers = centers_of(c, gap_over_a * a);
   reference::StokesChainOptions o;
   o.stokes.degree = mesh.degree;
   o.stokes.refinements = mesh.refinements;
@@ -291,14 +291,14 @@ int run_lubrication(const StudyOptions& options) {
       std::cerr << "lubrication: " << c.name << " tilt " << c.tilt_deg << " deg, h0 = " << g
                 << " a: " << main.dofs << " dofs (check meshes " << coarser.dofs << ", "
                 << finer.dofs << "), " << seconds << " s\n";
-      const auto centres = centres_of(c, g * a);
+      const auto centers = centers_of(c, g * a);
       const double rec_volume = asymmetry(main.volume), rec_boundary = asymmetry(main.boundary);
       for (const auto& mode : modes_of(c)) {
         const auto stokes = stokes_load(main.volume, mode);
         const auto boundary = stokes_load(main.boundary, mode);
         const auto coarse = stokes_load(coarser.volume, mode);
         const auto fine = smallest ? stokes_load(finer.volume, mode) : std::vector<double>();
-        const auto film = lubrication_load(centres, mode);
+        const auto film = lubrication_load(centers, mode);
         const auto components = components_of(c);
         auto scale = [&](const Component& k) {
           return eta * mode.speed_scale * (k.torque ? a : 1);
@@ -307,7 +307,7 @@ int run_lubrication(const StudyOptions& options) {
         std::vector<double> motion = mode.q;
         motion.push_back(mode.bottom_wall_velocity);
         motion.push_back(0);
-        const int mode_parity = c.tilt_deg == 0 ? mirror_parity(motion, centres.size()) : 0;
+        const int mode_parity = c.tilt_deg == 0 ? mirror_parity(motion, centers.size()) : 0;
         // the formula's round-off zeros (oblique e_n, e_t) count as zeros
         double film_largest = 0;
         for (const auto& k : components)
@@ -316,7 +316,7 @@ int run_lubrication(const StudyOptions& options) {
           const double s = dot(k.w, stokes);
           const double f =
               std::abs(dot(k.w, film)) / scale(k) < 1e-12 * film_largest ? 0 : dot(k.w, film);
-          const int parity = c.tilt_deg == 0 ? mirror_parity(k.w, centres.size()) : 0;
+          const int parity = c.tilt_deg == 0 ? mirror_parity(k.w, centers.size()) : 0;
           if (f == 0 && mode_parity * parity == -1)
             continue; // zero by symmetry (the mesh is not symmetric: its error is left out)
           rows.push_back({c.name,

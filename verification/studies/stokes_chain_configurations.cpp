@@ -160,11 +160,11 @@ const std::vector<HeldRun> held_runs = {
     {"sph_mn0.016_a6 held turning at -0.55 1/s", -0.55, 4.01348}};
 
 // SPH runs of the vertical chain (gaps a/18.75) with the centres HELD and the cylinders
-// turning freely (Particles/hold centres = true, no field): the torque-free flow of the
-// Stokes rows, measured once (built at the commit that added Particles/hold centres, one
+// turning freely (Particles/hold centers = true, no field): the torque-free flow of the
+// Stokes rows, measured once (built at the commit that added Particles/hold centers, one
 // thread), not rerun by the study; rates = means over the last 0.5 of gdot t = 2 of
 // cylinders.csv [1/s at gdot0], bottom cylinder first. Command:
-//   ./magchain run cases/table1_chain8.prm --set "Particles/hold centres=true" --set
+//   ./magchain run cases/table1_chain8.prm --set "Particles/hold centers=true" --set
 //   "Magnetics/Mason number=inf" --set "Time/end strain=2" --set "SPH/threads=1"
 struct TorqueFreeRun {
   const char* name;
@@ -233,7 +233,7 @@ int run_stokes_chain_configurations(const StudyOptions& options) {
       "cylinders held in the sph_mn0.016_a6 configuration, no field, not turning or all "
       "turning at -0.55 1/s (the free chain's end cylinders), 'SPH rates' = those rates "
       "(commands in the source). centres-held row: SPH with the vertical chain's centres "
-      "held and the cylinders turning freely (Particles/hold centres = true, no field; "
+      "held and the cylinders turning freely (Particles/hold centers = true, no field; "
       "command in the source), to compare with sigma_star_torque_free. Rates as "
       "Omega_i / (-gdot/2), bottom cylinder first.";
 
