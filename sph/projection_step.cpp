@@ -261,23 +261,31 @@ void PressureProjection::gather_pairs(const ParticleArrays& p, const CellList& c
       std::uint32_t slots = 0;
       if (!p.is_fluid(i)) {
         // a boundary particle's Shepard weights beta_if = W_if / sum_f W_if over its fluid
-        // neighbours, in laplacian_ (its pressure in the gradient, wall_boundary.h)
+        // neighbours, in laplacian_ (its pressure in the gradient, wall_boundary.h); its own
+        // span loop: through for_each_neighbour GCC fuses the other product of r2 into the FMA
+        // (-march=native), and the weights would change in the last bit
         double sum = 0;
-        auto add_fluid_neighbour = [&](std::uint32_t j, double, double, double r2) {
-          if (!p.is_fluid(j))
-            return;
-          if (slots == stride) {
-            overflow = true;
-            return;
+        const std::uint32_t cell = cells.cell_of_particle(i);
+        const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
+        for (int k = 0; k < cells.neighbour_span_count(cell) && !overflow; ++k) {
+          const double xs = x[i] - spans[k].shift_x;
+          const std::uint32_t j_end = cells.span_end(spans[k]);
+          for (std::uint32_t j = cells.span_begin(spans[k]); j < j_end; ++j) {
+            const double dx = xs - x[j], dy = y[i] - y[j];
+            const double r2 = dx * dx + dy * dy;
+            if (!p.is_fluid(j) || !(r2 < kernel.support_squared))
+              continue;
+            if (slots == stride) {
+              overflow = true;
+              break;
+            }
+            const double w = kernel.value(std::sqrt(r2));
+            column_[i * stride + slots] = j;
+            laplacian_[i * stride + slots] = w;
+            sum += w;
+            ++slots;
           }
-          const double w = kernel.value(std::sqrt(r2));
-          column_[i * stride + slots] = j;
-          laplacian_[i * stride + slots] = w;
-          sum += w;
-          ++slots;
-        };
-        cells.for_each_neighbour(x[i], y[i], cells.cell_of_particle(i), kernel.support_squared, x,
-                                 y, i, add_fluid_neighbour);
+        }
         for (std::uint32_t s = 0; s < slots && sum > 0; ++s)
           laplacian_[i * stride + s] /= sum;
       } else {
