@@ -36,44 +36,38 @@ bool ImplicitViscousStep::assemble(const ParticleArrays& p, const CellList& cell
     float* coefficients = &coefficient_[i * stride];
     std::uint32_t slots = 0;
     double sum = 0, doubled_sum = 0;
-    const std::uint32_t cell = cells.cell_of_particle(i);
-    const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
-    for (int k = 0; k < cells.neighbour_span_count(cell) && !overflow; ++k) {
-      const double xs = xi - spans[k].shift_x;
-      const std::uint32_t j_end = cells.span_end(spans[k]);
-      for (std::uint32_t j = cells.span_begin(spans[k]); j < j_end; ++j) {
-        const double dx = xs - x[j], dy = yi - y[j];
-        const double r2 = dx * dx + dy * dy;
-        const bool fluid_j = p.is_fluid(j);
-        if (j == i || !(r2 < support_squared) || !(fluid_i || fluid_j))
-          continue;
-        double c;
-        if (fluid_i) {
-          // the same pair coefficient as the explicit form (fluid_forces.cpp)
-          const double f = kernel.gradient_factor_branchless(std::sqrt(r2));
-          const double g = morris_factor(r2, f, regularisation);
-          const double correction = viscous_correction(corrected, kappa_i, kappa[j]);
-          c = -v_i * volume[j] * two_eta * g * correction;
-          c = static_cast<float>(c); // stored in single precision; sums use the stored value
-          if (!(c > 0))
-            continue;
-          sum += c;
-          doubled_sum += fluid_j ? c : 2.0 * c;
-        } else {
-          c = static_cast<float>(kernel.value(std::sqrt(r2))); // Shepard weight, normalised below
-          if (!(c > 0))
-            continue;
-          sum += c;
-        }
-        if (slots == stride) {
-          overflow = true;
-          break;
-        }
-        columns[slots] = j;
-        coefficients[slots] = c;
-        ++slots;
+    auto add_neighbour = [&](std::uint32_t j, double, double, double r2) {
+      const bool fluid_j = p.is_fluid(j);
+      if (!(fluid_i || fluid_j))
+        return;
+      double c;
+      if (fluid_i) {
+        // the same pair coefficient as the explicit form (fluid_forces.cpp)
+        const double f = kernel.gradient_factor_branchless(std::sqrt(r2));
+        const double g = morris_factor(r2, f, regularisation);
+        const double correction = viscous_correction(corrected, kappa_i, kappa[j]);
+        c = -v_i * volume[j] * two_eta * g * correction;
+        c = static_cast<float>(c); // stored in single precision; sums use the stored value
+        if (!(c > 0))
+          return;
+        sum += c;
+        doubled_sum += fluid_j ? c : 2.0 * c;
+      } else {
+        c = static_cast<float>(kernel.value(std::sqrt(r2))); // Shepard weight, normalised below
+        if (!(c > 0))
+          return;
+        sum += c;
       }
-    }
+      if (slots == stride) {
+        overflow = true;
+        return;
+      }
+      columns[slots] = j;
+      coefficients[slots] = c;
+      ++slots;
+    };
+    cells.for_each_neighbour(xi, yi, cells.cell_of_particle(i), support_squared, x, y, i,
+                             add_neighbour);
     count_[i] = slots;
     if (fluid_i) {
       row_sum_[i] = sum;
@@ -154,9 +148,9 @@ void ImplicitViscousStep::setup_bodies(const ParticleArrays& p,
     if (body_slot_[j] < 0)
       continue;
     const RigidMotion& m = motions[p.body[j]];
-    double rx = p.x[j] - m.centre_x;
+    double rx = p.x[j] - m.center_x;
     rx = nearest_image(rx, length);
-    const double ry = p.y[j] - m.centre_y;
+    const double ry = p.y[j] - m.center_y;
     // rho_j = (r_j - c) + sum_f beta_jf (r_f - c), r_f - c = (r_j - c) - (r_j - r_f)
     double arm_x = rx, arm_y = ry, beta_sum = 0;
     const std::uint32_t* columns = &column_[j * stride];
@@ -698,10 +692,10 @@ double ImplicitViscousStep::viscous_pair_forces(ParticleArrays& p,
         double dx = p.x[i] - p.x[j];
         dx = nearest_image(dx, length);
         const double dy = p.y[i] - p.y[j];
-        double rx = p.x[j] - m.centre_x;
+        double rx = p.x[j] - m.center_x;
         rx = nearest_image(rx, length);
         // lever: the pair midpoint, (r_j - c) + (r_i - r_j)/2
-        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.centre_y + 0.5 * dy;
+        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.center_y + 0.5 * dy;
         BodyLoad& load = mine[p.body[j]];
         load.force_x -= pair_fx;
         load.force_y -= pair_fy;

@@ -261,7 +261,9 @@ void PressureProjection::gather_pairs(const ParticleArrays& p, const CellList& c
       std::uint32_t slots = 0;
       if (!p.is_fluid(i)) {
         // a boundary particle's Shepard weights beta_if = W_if / sum_f W_if over its fluid
-        // neighbours, in laplacian_ (its pressure in the gradient, wall_boundary.h)
+        // neighbours, in laplacian_ (its pressure in the gradient, wall_boundary.h); its own
+        // span loop: through for_each_neighbour GCC fuses the other product of r2 into the FMA
+        // (-march=native), and the weights would change in the last bit
         double sum = 0;
         const std::uint32_t cell = cells.cell_of_particle(i);
         const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
@@ -290,35 +292,27 @@ void PressureProjection::gather_pairs(const ParticleArrays& p, const CellList& c
         const double xi = x[i], yi = y[i], v_i = volume[i];
         const double kappa_i = corrected ? kappa[i] : 1.0;
         double number_density = v_i * kernel.value(0.0);
-        const std::uint32_t cell = cells.cell_of_particle(i);
-        const CellList::NeighbourSpan* spans = cells.neighbour_spans(cell);
-        for (int k = 0; k < cells.neighbour_span_count(cell) && !overflow; ++k) {
-          const double xs = xi - spans[k].shift_x;
-          const std::uint32_t j_end = cells.span_end(spans[k]);
-          for (std::uint32_t j = cells.span_begin(spans[k]); j < j_end; ++j) {
-            const double dx = xs - x[j], dy = yi - y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (j == i || !(r2 < kernel.support_squared))
-              continue;
-            if (slots == stride) {
-              overflow = true;
-              break;
-            }
-            const double f = kernel.gradient_factor(std::sqrt(r2)); // grad_i W = r_ij f
-            number_density += volume[j] * kernel.value(std::sqrt(r2));
-            const std::size_t s = i * stride + slots;
-            column_[s] = j;
-            weight_x_[s] = volume[j] * f * dx;
-            weight_y_[s] = volume[j] * f * dy;
-            double c = 0;
-            if (p.is_fluid(j)) {
-              c = -v_i * volume[j] * 2.0 * morris_factor(r2, f, regularisation) *
-                  viscous_correction(corrected, kappa_i, kappa[j]);
-            }
-            laplacian_[s] = c;
-            ++slots;
+        auto add_neighbour = [&](std::uint32_t j, double dx, double dy, double r2) {
+          if (slots == stride) {
+            overflow = true;
+            return;
           }
-        }
+          const double f = kernel.gradient_factor(std::sqrt(r2)); // grad_i W = r_ij f
+          number_density += volume[j] * kernel.value(std::sqrt(r2));
+          const std::size_t s = i * stride + slots;
+          column_[s] = j;
+          weight_x_[s] = volume[j] * f * dx;
+          weight_y_[s] = volume[j] * f * dy;
+          double c = 0;
+          if (p.is_fluid(j)) {
+            c = -v_i * volume[j] * 2.0 * morris_factor(r2, f, regularisation) *
+                viscous_correction(corrected, kappa_i, kappa[j]);
+          }
+          laplacian_[s] = c;
+          ++slots;
+        };
+        cells.for_each_neighbour(xi, yi, cells.cell_of_particle(i), kernel.support_squared, x, y, i,
+                                 add_neighbour);
         number_density_[i] = number_density;
       }
       count_[i] = slots;
@@ -476,9 +470,9 @@ double PressureProjection::add_gradient(ParticleArrays& p, const std::vector<dou
         double dx = p.x[i] - p.x[j];
         dx -= length * std::round(dx / length);
         const double dy = p.y[i] - p.y[j];
-        double rx = p.x[j] - m.centre_x;
+        double rx = p.x[j] - m.center_x;
         rx -= length * std::round(rx / length);
-        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.centre_y + 0.5 * dy;
+        const double lever_x = rx + 0.5 * dx, lever_y = p.y[j] - m.center_y + 0.5 * dy;
         BodyLoad& load = mine[p.body[j]];
         load.force_x -= pair_fx;
         load.force_y -= pair_fy;
@@ -545,9 +539,9 @@ void PressureProjection::setup_body_coupling(const ParticleArrays& p,
         l.coupling_weight.insert(l.coupling_weight.end(), {0.0, 0.0, 0.0});
       }
       const RigidMotion& m = motions[p.body[j]];
-      double rx = p.x[j] - m.centre_x;
+      double rx = p.x[j] - m.center_x;
       rx -= length * std::round(rx / length);
-      const double ry = p.y[j] - m.centre_y;
+      const double ry = p.y[j] - m.center_y;
       const double v_i = p.current_volume[i];
       l.coupling_weight[3 * e] += v_i * weight_x_[slot];
       l.coupling_weight[3 * e + 1] += v_i * weight_y_[slot];
@@ -641,9 +635,9 @@ ProjectionSummary PressureProjection::project(ParticleArrays& p, double kick, do
       continue;
     }
     const RigidMotion& m = body_velocity[p.body[j]];
-    double rx = p.x[j] - m.centre_x;
+    double rx = p.x[j] - m.center_x;
     rx -= length * std::round(rx / length);
-    const double ry = p.y[j] - m.centre_y;
+    const double ry = p.y[j] - m.center_y;
     boundary_vx_[j] = m.velocity_x - m.angular_velocity * ry;
     boundary_vy_[j] = m.velocity_y + m.angular_velocity * rx;
   }

@@ -2,13 +2,15 @@
 // fluid exerts on it. Boundary particles move with the body: v = V + omega x (r - c).
 #pragma once
 
+#include "load.h"
+
 #include <cstdint>
 #include <vector>
 
 namespace magchain::sph {
 
 struct RigidMotion {
-  double centre_x = 0, centre_y = 0;             // c [m] (walls: any point)
+  double center_x = 0, center_y = 0;             // c [m] (walls: any point)
   double velocity_x = 0, velocity_y = 0;         // V [m/s]
   double angular_velocity = 0;                   // omega [1/s]
   double acceleration_x = 0, acceleration_y = 0; // dV/dt [m/s^2]
@@ -21,9 +23,9 @@ struct RigidDisplacement {
   double dx = 0, dy = 0, rotation = 0;
 };
 
-/// Force [N/m] and torque about the body centre [N m/m] that the fluid exerts on a body.
-struct BodyLoad {
-  double force_x = 0, force_y = 0, torque = 0;
+/// The load the fluid exerts on a body, with the stiffness of its viscous part (summed in
+/// the same pair loop, so it travels with the load).
+struct BodyLoad : Load {
   // Sum over the fluid-body pairs of the viscous pair coefficient V_i V_j 2 eta |G_ij| c_ij
   // [N s/m^2]: the load changes by about -2 x this per unit change of the body velocity
   // within one step (the no-slip ghost velocity mirrors the body's), the stiffness that

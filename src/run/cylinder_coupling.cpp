@@ -12,13 +12,13 @@ namespace {
 
 constexpr std::size_t first_body = ChannelFlow::first_cylinder_body;
 
-void accumulate(sph::CylinderForce& sum, const sph::CylinderForce& load) {
+void accumulate(sph::Load& sum, const sph::Load& load) {
   sum.force_x += load.force_x;
   sum.force_y += load.force_y;
   sum.torque += load.torque;
 }
 
-void divide(sph::CylinderForce& sum, long count) {
+void divide(sph::Load& sum, long count) {
   const double scale = count > 0 ? 1.0 / count : NAN;
   sum.force_x *= scale;
   sum.force_y *= scale;
@@ -33,18 +33,18 @@ CylinderCoupling::CylinderCoupling(const Scene& scene, const RunOptions& options
       count_(flow.cylinders.cylinders().size()),
       implicit_contact_(scene.contact.implicit && count_ > 0),
       monolithic_(scene.sph.monolithic_body_coupling && count_ > 0),
-      late_from_(0.5 * (options.load_average_from + average_end)), centres_(count_),
-      initial_centres_(count_), contact_(count_), loads_(count_), total_loads_(count_),
+      late_from_(0.5 * (options.load_average_from + average_end)), centers_(count_),
+      initial_centers_(count_), contact_(count_), loads_(count_), total_loads_(count_),
       body_velocities_(3 * count_, 0.0) {
   for (std::size_t k = 0; k < count_; ++k)
-    initial_centres_[k] = {{flow.cylinders.cylinders()[k].x, flow.cylinders.cylinders()[k].y}};
+    initial_centers_[k] = {{flow.cylinders.cylinders()[k].x, flow.cylinders.cylinders()[k].y}};
   contact_summary_.min_pair_gap = contact_summary_.min_wall_gap = INFINITY;
   implicit_bodies_.bodies.resize(count_);
   if (monolithic_)
     flow.solver->set_implicit_bodies(&implicit_bodies_);
   if (options.load_average_from >= 0) {
-    result.hydrodynamic_mean.assign(count_, sph::CylinderForce{});
-    result.hydrodynamic_mean_late.assign(count_, sph::CylinderForce{});
+    result.hydrodynamic_mean.assign(count_, sph::Load{});
+    result.hydrodynamic_mean_late.assign(count_, sph::Load{});
     result.rotation_rate_mean.assign(count_, 0.0);
   }
 }
@@ -57,21 +57,21 @@ sph::StepProblem CylinderCoupling::position_loads(double t,
   sph::StepProblem problem;
   const auto& cylinders = flow_.cylinders.cylinders();
   for (std::size_t k = 0; k < count_; ++k)
-    centres_[k] = {{cylinders[k].x, cylinders[k].y}};
-  contact_summary_ = sph::contact_forces(centres_, scene_.particles.radius, scene_.domain.length,
+    centers_[k] = {{cylinders[k].x, cylinders[k].y}};
+  contact_summary_ = sph::contact_forces(centers_, scene_.particles.radius, scene_.domain.length,
                                          scene_.domain.height, flow_.contact, contact_);
   magnetic_loads_ = nullptr;
   if (magnetic.active()) {
     dealii::TimerOutput::Scope scope(timer, magnetic_stage_name(magnetic));
     try {
-      magnetic_loads_ = &magnetic.loads(centres_, t);
+      magnetic_loads_ = &magnetic.loads(centers_, t);
     } catch (const std::exception& error) {
       // e.g. no valid mesh for this configuration: stop like an unstable run (the summary
       // and everything written so far are kept)
       problem = {false, magnetic_failure_message(error, smallest_current_gap(), flow_.spacing)};
     }
   }
-  sph::find_lubricated_gaps(centres_, scene_.particles.radius, scene_.domain.length,
+  sph::find_lubricated_gaps(centers_, scene_.particles.radius, scene_.domain.length,
                             scene_.domain.height, flow_.lubrication, lubricated_gaps_);
   film_loads(motions);
   if (implicit_contact_)
@@ -112,7 +112,7 @@ void CylinderCoupling::implicit_contact_load() {
     body_implicit_load_.resistance = film_load_.resistance; // capacity kept: no allocation
     body_implicit_load_.drive = film_load_.drive;
   }
-  sph::add_contact_resistance(centres_, scene_.particles.radius, scene_.domain.length,
+  sph::add_contact_resistance(centers_, scene_.particles.radius, scene_.domain.length,
                               scene_.domain.height, flow_.contact, dt_,
                               body_implicit_load_.resistance);
   for (std::size_t k = 0; k < count_; ++k) {
@@ -131,13 +131,13 @@ void CylinderCoupling::monolithic_rows() {
     const sph::RigidCylinder& c = cylinders[k];
     sph::ImplicitBody& body = implicit_bodies_.bodies[k];
     body.body = first_body + k;
-    body.free = {{!c.fixed && !c.hold_centre, !c.fixed && !c.hold_centre, !c.fixed}};
+    body.free = {{!c.fixed && !c.hold_center, !c.fixed && !c.hold_center, !c.fixed}};
     body.inertia = {{c.mass, c.mass, c.moment_of_inertia}};
     body.velocity = {
-        {c.fixed || c.hold_centre ? 0.0 : c.vx, c.fixed || c.hold_centre ? 0.0 : c.vy, c.omega}};
+        {c.fixed || c.hold_center ? 0.0 : c.vx, c.fixed || c.hold_center ? 0.0 : c.vy, c.omega}};
     const double magnetic_force_x = magnetic_loads_ ? (*magnetic_loads_)[k].force_x : 0.0;
     const double magnetic_force_y = magnetic_loads_ ? (*magnetic_loads_)[k].force_y : 0.0;
-    const double magnetic_torque = magnetic_loads_ ? (*magnetic_loads_)[k].torque_z : 0.0;
+    const double magnetic_torque = magnetic_loads_ ? (*magnetic_loads_)[k].torque : 0.0;
     body.external_load = {
         {magnetic_force_x + explicit_contact * contact_[k][0] + c.mass * fluid.body_force_x,
          magnetic_force_y + explicit_contact * contact_[k][1] + c.mass * fluid.body_force_y,
@@ -182,14 +182,11 @@ sph::StepProblem CylinderCoupling::body_loads(bool first_step_of_run, double t,
       if (t >= late_from_)
         accumulate(result_.hydrodynamic_mean_late[k], l.hydrodynamic);
     }
-    l.magnetic = magnetic_loads_ ? sph::CylinderForce{(*magnetic_loads_)[k].force_x,
-                                                      (*magnetic_loads_)[k].force_y,
-                                                      (*magnetic_loads_)[k].torque_z}
-                                 : sph::CylinderForce{};
+    l.magnetic = magnetic_loads_ ? (*magnetic_loads_)[k] : sph::Load{};
     l.contact = {contact_[k][0], contact_[k][1], 0.0};
     // The film at t_n (reported; advance() applies it at q^{n+1/2}).
-    l.lubrication = lubricated_gaps_.empty() ? sph::CylinderForce{}
-                                             : film_load_.on_cylinder(k, body_velocities_);
+    l.lubrication =
+        lubricated_gaps_.empty() ? sph::Load{} : film_load_.on_cylinder(k, body_velocities_);
     record_coupling_numbers(first_step_of_run, k, hydro);
     if (!cylinders[k].fixed)
       record_work(first_step_of_run, k, motions[first_body + k]);
@@ -240,7 +237,7 @@ void CylinderCoupling::record_work(bool first_step_of_run, std::size_t k,
                                    const sph::RigidMotion& v) {
   const sph::RigidCylinder& c = flow_.cylinders.cylinders()[k];
   const CylinderLoads& l = loads_[k];
-  auto power = [&v](const sph::CylinderForce& f) {
+  auto power = [&v](const sph::Load& f) {
     return f.force_x * v.velocity_x + f.force_y * v.velocity_y + f.torque * v.angular_velocity;
   };
   RunResult::BodyWork& w = result_.body_work;

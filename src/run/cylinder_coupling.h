@@ -53,7 +53,7 @@ public:
   }
   /// x force of the films on the bottom and top walls [N/m].
   const std::array<double, 2>& film_wall_force() const { return film_wall_force_; }
-  const std::vector<std::array<double, 2>>& initial_centres() const { return initial_centres_; }
+  const std::vector<std::array<double, 2>>& initial_centers() const { return initial_centers_; }
   long film_steps() const { return film_steps_; }
 
 private:
@@ -77,15 +77,15 @@ private:
   const double late_from_;      // start of the late half of the load average [s]
   long late_steps_ = 0;
 
-  std::vector<std::array<double, 2>> centres_, initial_centres_, contact_;
+  std::vector<std::array<double, 2>> centers_, initial_centers_, contact_;
   std::vector<CylinderLoads> loads_;
-  std::vector<sph::CylinderForce> total_loads_;
+  std::vector<sph::Load> total_loads_;
   sph::ContactSummary contact_summary_;
   std::vector<sph::LubricatedGap> lubricated_gaps_;
   sph::LinearResistance film_load_;          // the sub-grid film, applied implicitly
   sph::LinearResistance body_implicit_load_; // Contact/implicit: film + linearised contact
   std::vector<double> body_velocities_;
-  const std::vector<CylinderLoad>* magnetic_loads_ = nullptr;
+  const std::vector<sph::Load>* magnetic_loads_ = nullptr;
   sph::ImplicitBodySystem implicit_bodies_;
   std::array<double, 2> film_wall_force_{{0.0, 0.0}};
   long film_steps_ = 0; // steps with at least one film

@@ -78,7 +78,7 @@ TEST(SPHInterfaceFormulation, UniformFieldThroughOneCylinder) {
     worst.push_back(inner);
     const double scale = mu0 * field * field * a;
     EXPECT_LT(std::abs(r.loads[0].force_x), 1e-9 * scale);
-    EXPECT_LT(std::abs(r.loads[0].torque_z), 1e-9 * scale * a);
+    EXPECT_LT(std::abs(r.loads[0].torque), 1e-9 * scale * a);
   }
   EXPECT_LT(worst[1], worst[0]);
 }
@@ -160,8 +160,8 @@ TEST(SPHInterfaceFormulation, FieldInOneSpacingGapsMatchesFE) {
     int samples = 0;
     for (const auto& q : c.grid.samples) {
       int close = 0;
-      for (const auto& centre : c3)
-        close += std::hypot(q.x - centre[0], q.y - centre[1]) - a < dp;
+      for (const auto& center : c3)
+        close += std::hypot(q.x - center[0], q.y - center[1]) - a < dp;
       if (q.region != 0 || close < 2)
         continue;
       ASSERT_TRUE(q.valid);
