@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -44,6 +45,98 @@ void add_surface_stress(CylinderMaxwellLoad& load, double nx, double ny, double 
   load.torque_z += radius * (nx * ty - ny * tx) * ds;
 }
 
+// Cholesky factorisation A = L L^T in place (row-major n x n, lower triangle); false if A
+// is not numerically positive definite. Dense Eigen decompositions are not used here: their
+// out-of-line instantiations, built with sph/'s alignment, would interpose on libgmsh's
+// (which exports its own Eigen) and mix heap alignments (sph/CMakeLists.txt).
+bool cholesky_factor(std::vector<double>& a, std::size_t n) {
+  for (std::size_t j = 0; j < n; ++j) {
+    double d = a[j * n + j];
+    for (std::size_t k = 0; k < j; ++k)
+      d -= a[j * n + k] * a[j * n + k];
+    if (!(d > 0))
+      return false;
+    a[j * n + j] = std::sqrt(d);
+    for (std::size_t i = j + 1; i < n; ++i) {
+      double v = a[i * n + j];
+      for (std::size_t k = 0; k < j; ++k)
+        v -= a[i * n + k] * a[j * n + k];
+      a[i * n + j] = v / a[j * n + j];
+    }
+  }
+  return true;
+}
+
+// Solves L L^T x = b in place with the factor of cholesky_factor.
+void cholesky_solve(const std::vector<double>& l, std::size_t n, std::vector<double>& b) {
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < i; ++k)
+      b[i] -= l[i * n + k] * b[k];
+    b[i] /= l[i * n + i];
+  }
+  for (std::size_t i = n; i-- > 0;) {
+    for (std::size_t k = i + 1; k < n; ++k)
+      b[i] -= l[k * n + i] * b[k];
+    b[i] /= l[i * n + i];
+  }
+}
+
+// Anderson mixing (type II) of a fixed-point iteration x = G(x): from the last `depth`
+// differences of G and of the residual f = G(x) - x, x_next = G - dG gamma, gamma the
+// least-squares fit of f by df (normal equations; plain G if they are singular).
+class AndersonMixing {
+public:
+  explicit AndersonMixing(std::size_t depth) : depth_(depth) {}
+  std::vector<double> next(const std::vector<double>& g, const std::vector<double>& f) {
+    g_.push_back(g);
+    f_.push_back(f);
+    if (g_.size() > depth_ + 1) {
+      g_.erase(g_.begin());
+      f_.erase(f_.begin());
+    }
+    const std::size_t columns = g_.size() - 1, size = g.size();
+    if (columns == 0)
+      return g;
+    auto difference = [size](const std::vector<double>& u, const std::vector<double>& v) {
+      std::vector<double> d(size);
+      for (std::size_t q = 0; q < size; ++q)
+        d[q] = u[q] - v[q];
+      return d;
+    };
+    std::vector<std::vector<double>> df, dg;
+    for (std::size_t c = 0; c < columns; ++c) {
+      df.push_back(difference(f_[c + 1], f_[c]));
+      dg.push_back(difference(g_[c + 1], g_[c]));
+    }
+    auto dot = [size](const std::vector<double>& u, const std::vector<double>& v) {
+      double sum = 0;
+      for (std::size_t q = 0; q < size; ++q)
+        sum += u[q] * v[q];
+      return sum;
+    };
+    std::vector<double> normal(columns * columns), gamma(columns);
+    for (std::size_t r = 0; r < columns; ++r) {
+      gamma[r] = dot(df[r], f);
+      for (std::size_t c = 0; c < columns; ++c)
+        normal[r * columns + c] = dot(df[r], df[c]);
+    }
+    if (!cholesky_factor(normal, columns)) {
+      g_.erase(g_.begin(), g_.end() - 1);
+      f_.erase(f_.begin(), f_.end() - 1);
+      return g;
+    }
+    cholesky_solve(normal, columns, gamma);
+    std::vector<double> x = g;
+    for (std::size_t c = 0; c < columns; ++c)
+      for (std::size_t q = 0; q < size; ++q)
+        x[q] -= gamma[c] * dg[c][q];
+    return x;
+  }
+
+private:
+  std::size_t depth_;
+  std::vector<std::vector<double>> g_, f_;
+};
 } // namespace
 
 MagnetostaticSolver::MagnetostaticSolver(const MagnetostaticParticles& particles,
@@ -149,6 +242,7 @@ void MagnetostaticSolver::assemble_and_solve(const KernelType& kernel) {
   const bool interface = options_.formulation == MagnetostaticFormulation::interface;
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(unknowns * 32);
+  interface_pairs_.clear();
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns), guess(unknowns);
   for (std::size_t i = 0; i < n; ++i) {
     if (unknown[i] < 0)
@@ -167,6 +261,10 @@ void MagnetostaticSolver::assemble_and_solve(const KernelType& kernel) {
           const double w = -2.0 * vi * p_.volume[j] * mu_ij * r2 *
                            kernel.gradient_factor(std::sqrt(r2)) / (r2 + eta2) * scale;
           diagonal += w;
+          if (interface && (p_.region[i] != p_.region[j] || mu_ij != mu_i))
+            interface_pairs_.push_back({static_cast<std::uint32_t>(row),
+                                        static_cast<std::uint32_t>(i), j, w / mu_ij, mu_ij, dx,
+                                        dy});
           if (unknown[j] >= 0)
             entries.emplace_back(row, unknown[j], -w);
           else
@@ -198,17 +296,90 @@ void MagnetostaticSolver::assemble_and_solve(const KernelType& kernel) {
   cg.setMaxIterations(options_.max_iterations > 0 ? options_.max_iterations
                                                   : static_cast<int>(10 * unknowns));
   cg.compute(matrix);
-  const Eigen::VectorXd solution = cg.solveWithGuess(rhs, guess);
-  if (cg.info() != Eigen::Success)
-    throw std::runtime_error("MagnetostaticSolver: conjugate gradients did not converge");
-  result_.iterations = static_cast<int>(cg.iterations());
-  const double rhs_norm = rhs.norm();
-  result_.residual = (rhs - matrix * solution).norm() / (rhs_norm > 0 ? rhs_norm : 1.0);
+  auto solve_for = [&](const Eigen::VectorXd& b, const Eigen::VectorXd& start) {
+    const Eigen::VectorXd x = cg.solveWithGuess(b, start);
+    if (cg.info() != Eigen::Success)
+      throw std::runtime_error("MagnetostaticSolver: conjugate gradients did not converge");
+    result_.iterations += static_cast<int>(cg.iterations());
+    for (std::size_t i = 0; i < n; ++i)
+      if (unknown[i] >= 0)
+        phi_[i] = x[unknown[i]];
+    return x;
+  };
   phi_ = p_.potential;
-  for (std::size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0)
-      phi_[i] = solution[unknown[i]];
+  result_.iterations = 0;
+  Eigen::VectorXd solution = solve_for(rhs, guess);
+  Eigen::VectorXd corrected = rhs;
+  if (interface)
+    interface_defect_correction(
+        [&](const std::vector<double>& correction) {
+          corrected = rhs + Eigen::Map<const Eigen::VectorXd>(correction.data(), unknowns);
+          solution = solve_for(corrected, solution);
+        },
+        unknowns);
+  const double rhs_norm = corrected.norm();
+  result_.residual = (corrected - matrix * solution).norm() / (rhs_norm > 0 ? rhs_norm : 1.0);
   result_.solve_time = seconds_since(solve_start);
+}
+
+void MagnetostaticSolver::interface_defect_correction(
+    const std::function<void(const std::vector<double>&)>& solve_with, std::size_t unknowns) {
+  // (M8): x = the fit coefficients (M7) used in C_ij; G(x) = the fit of the potential solved
+  // with those C_ij. Fixed point by Anderson mixing; on exit harmonic_ fits the final potential.
+  fit_interior_harmonics();
+  auto pack = [this] {
+    std::vector<double> v;
+    for (const HarmonicFit& fit : harmonic_) {
+      v.insert(v.end(), fit.cosine.begin(), fit.cosine.end());
+      v.insert(v.end(), fit.sine.begin(), fit.sine.end());
+    }
+    return v;
+  };
+  auto unpack = [this](const std::vector<double>& v) {
+    std::size_t at = 0;
+    for (HarmonicFit& fit : harmonic_) {
+      for (double& c : fit.cosine)
+        c = v[at++];
+      for (double& c : fit.sine)
+        c = v[at++];
+    }
+  };
+  AndersonMixing mixing(5);
+  std::vector<double> x = pack();
+  std::vector<double> correction(unknowns);
+  int pass = 0;
+  double change = 0;
+  for (pass = 1; pass <= options_.interface_max_corrections; ++pass) {
+    unpack(x);
+    std::fill(correction.begin(), correction.end(), 0.0);
+    for (const InterfacePair& q : interface_pairs_)
+      correction[q.row] += q.weight * interface_flux_correction(q);
+    solve_with(correction);
+    fit_interior_harmonics();
+    const std::vector<double> g = pack();
+    std::vector<double> f(g.size());
+    for (std::size_t q = 0; q < g.size(); ++q)
+      f[q] = g[q] - x[q];
+    double largest = 0; // over the modes m >= 1
+    change = 0;
+    std::size_t at = 0;
+    for (const HarmonicFit& fit : harmonic_)
+      for (int part = 0; part < 2; ++part)
+        for (std::size_t m = 0; m < fit.cosine.size(); ++m, ++at)
+          if (m > 0) {
+            largest = std::max(largest, std::abs(g[at]));
+            change = std::max(change, std::abs(f[at]));
+          }
+    change /= largest > 0 ? largest : 1.0;
+    if (change < options_.interface_tolerance)
+      break;
+    x = mixing.next(g, f);
+  }
+  if (pass > options_.interface_max_corrections)
+    throw std::runtime_error("MagnetostaticSolver: the interface flux correction (M8) did not "
+                             "converge");
+  result_.interface_corrections = pass;
+  result_.interface_change = change;
 }
 
 template <typename KernelType> void MagnetostaticSolver::particle_fields(const KernelType& kernel) {
@@ -253,7 +424,7 @@ const MagnetostaticSolution& MagnetostaticSolver::solve() {
     return 0;
   });
   if (options_.formulation == MagnetostaticFormulation::interface) {
-    interior_harmonic_fits();
+    interior_harmonic_fields();
     near_surface_fluid_fields();
   }
   const std::size_t n = p_.size();
@@ -280,52 +451,142 @@ void MagnetostaticSolver::harmonic_gradient(const HarmonicFit& fit, std::complex
   hy = -derivative.imag();
 }
 
-void MagnetostaticSolver::interior_harmonic_fits() {
-  // (M7) by least squares over the particles inside each circle; H = grad phi_in there.
-  // phi_in = Re f(z), f = sum_m (c_m - i s_m) z^m, z = (r - c) / a: H = (Re f', -Im f').
+std::complex<double> MagnetostaticSolver::harmonic_value(const HarmonicFit& fit,
+                                                         std::complex<double> z) {
+  std::complex<double> value = 0.0;
+  for (std::size_t m = fit.cosine.size(); m-- > 0;)
+    value = value * z + std::complex<double>(fit.cosine[m], m > 0 ? -fit.sine[m] : 0.0);
+  return value;
+}
+
+std::complex<double> MagnetostaticSolver::unit_offset(std::size_t k, double x, double y) const {
   const MagnetostaticCylinders& c = options_.cylinders;
+  double dx = x - c.centers[k][0];
+  dx -= options_.length * std::round(dx / options_.length);
+  return {dx / c.radius, (y - c.centers[k][1]) / c.radius};
+}
+
+double MagnetostaticSolver::interior_potential(std::size_t k, double x, double y) const {
+  return harmonic_value(harmonic_[k], unit_offset(k, x, y)).real();
+}
+
+double MagnetostaticSolver::exterior_potential(std::size_t k, double x, double y) const {
+  // (M8): mode by mode, H_t and mu H_n continuous on r = a (M5)
+  const MagnetostaticCylinders& c = options_.cylinders;
+  const double beta = c.permeability[k] / c.fluid_permeability;
+  const std::complex<double> z = unit_offset(k, x, y);
+  const double c0 = harmonic_[k].cosine[0];
+  const double growing = harmonic_value(harmonic_[k], z).real() - c0;
+  const double decaying = harmonic_value(harmonic_[k], 1.0 / std::conj(z)).real() - c0;
+  return c0 + 0.5 * (1.0 + beta) * growing + 0.5 * (1.0 - beta) * decaying;
+}
+
+double MagnetostaticSolver::interface_flux_correction(const InterfacePair& pair) const {
+  const std::size_t i = pair.i, j = pair.j;
+  const double dx = pair.dx, dy = pair.dy;
+  // C_ij of (M8); k: the cylinder whose exterior expansion gives the fluid potential
+  const std::int32_t ri = p_.region[i], rj = p_.region[j];
+  std::int32_t k = ri > 0 ? ri - 1 : rj - 1;
+  if (ri == 0 && rj == 0) { // both in the fluid: the cylinder of the longest chord
+    const MagnetostaticCylinders& c = options_.cylinders;
+    const double d2 = dx * dx + dy * dy, a2 = c.radius * c.radius;
+    double longest = 0;
+    for (const std::int32_t m : near_[i]) {
+      if (m < 0)
+        break;
+      const std::complex<double> pz = unit_offset(m, p_.x[i], p_.y[i]) * c.radius;
+      const double pd = -(pz.real() * dx + pz.imag() * dy);
+      const double disc = pd * pd - d2 * (std::norm(pz) - a2);
+      if (disc > 0 && disc > longest) {
+        longest = disc;
+        k = m;
+      }
+    }
+    if (k < 0)
+      return 0.0;
+  }
+  const double xj = p_.x[i] - dx, yj = p_.y[i] - dy;
+  auto potential = [&](std::int32_t region, double x, double y) {
+    return region > 0 ? interior_potential(region - 1, x, y) : exterior_potential(k, x, y);
+  };
+  const double at_i = potential(ri, p_.x[i], p_.y[i]);
+  const double continued = potential(ri, xj, yj); // i's side continued to r_j
+  return p_.permeability[i] * (continued - at_i) -
+         pair.permeability * (potential(rj, xj, yj) - at_i);
+}
+
+void MagnetostaticSolver::fit_interior_harmonics() {
+  // (M7) by least squares over the particles inside each circle: normal equations, their
+  // Cholesky factor formed once (the particles do not move during a solve; the powers z^m
+  // on the disc are nearly orthogonal, so the Gram matrix is well conditioned).
+  const MagnetostaticCylinders& c = options_.cylinders;
+  if (fits_.empty()) {
+    fits_.resize(c.centers.size());
+    for (std::size_t k = 0; k < c.centers.size(); ++k) {
+      FitSystem& system = fits_[k];
+      std::vector<std::complex<double>> z;
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        const std::complex<double> zi = unit_offset(k, p_.x[i], p_.y[i]);
+        if (std::norm(zi) < 1.0 && !p_.dirichlet[i]) {
+          system.inside.push_back(i);
+          z.push_back(zi);
+        }
+      }
+      const std::size_t count = system.inside.size();
+      system.modes = std::min(static_cast<int>(std::lround(c.radius / options_.spacing)),
+                              static_cast<int>(count - 1) / 4);
+      if (count < 5 || system.modes < 1)
+        throw std::invalid_argument("MagnetostaticSolver: too few particles in a cylinder for "
+                                    "the interface formulation");
+      const std::size_t columns = 2 * system.modes + 1;
+      system.design.assign(count * columns, 0.0);
+      for (std::size_t q = 0; q < count; ++q) {
+        std::complex<double> power = 1.0;
+        system.design[q * columns] = 1.0;
+        for (int m = 1; m <= system.modes; ++m) {
+          power *= z[q];
+          system.design[q * columns + 2 * m - 1] = power.real();
+          system.design[q * columns + 2 * m] = power.imag();
+        }
+      }
+      system.gram.assign(columns * columns, 0.0);
+      for (std::size_t q = 0; q < count; ++q)
+        for (std::size_t r = 0; r < columns; ++r)
+          for (std::size_t s = 0; s <= r; ++s)
+            system.gram[r * columns + s] +=
+                system.design[q * columns + r] * system.design[q * columns + s];
+      if (!cholesky_factor(system.gram, columns))
+        throw std::runtime_error("MagnetostaticSolver: singular harmonic fit (M7)");
+    }
+  }
   harmonic_.assign(c.centers.size(), {});
   for (std::size_t k = 0; k < c.centers.size(); ++k) {
-    std::vector<std::size_t> inside;
-    std::vector<std::complex<double>> z;
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      double dx = p_.x[i] - c.centers[k][0];
-      dx -= options_.length * std::round(dx / options_.length);
-      const std::complex<double> zi(dx / c.radius, (p_.y[i] - c.centers[k][1]) / c.radius);
-      if (std::norm(zi) < 1.0 && !p_.dirichlet[i]) {
-        inside.push_back(i);
-        z.push_back(zi);
-      }
+    const FitSystem& system = fits_[k];
+    const std::size_t columns = 2 * system.modes + 1;
+    std::vector<double> coefficients(columns, 0.0);
+    for (std::size_t q = 0; q < system.inside.size(); ++q) {
+      const double value = phi_[system.inside[q]];
+      for (std::size_t r = 0; r < columns; ++r)
+        coefficients[r] += system.design[q * columns + r] * value;
     }
-    const int modes = std::min(static_cast<int>(std::lround(c.radius / options_.spacing)),
-                               static_cast<int>(inside.size() - 1) / 4);
-    if (modes < 1)
-      throw std::invalid_argument("MagnetostaticSolver: too few particles in a cylinder for "
-                                  "the interface formulation");
-    Eigen::MatrixXd design(inside.size(), 2 * modes + 1);
-    Eigen::VectorXd values(inside.size());
-    for (std::size_t q = 0; q < inside.size(); ++q) {
-      std::complex<double> power = 1.0;
-      design(q, 0) = 1.0;
-      for (int m = 1; m <= modes; ++m) {
-        power *= z[q];
-        design(q, 2 * m - 1) = power.real();
-        design(q, 2 * m) = power.imag();
-      }
-      values[q] = phi_[inside[q]];
-    }
-    const Eigen::VectorXd coefficients = design.colPivHouseholderQr().solve(values);
+    cholesky_solve(system.gram, columns, coefficients);
     HarmonicFit& fit = harmonic_[k];
-    fit.cosine.assign(modes + 1, 0.0);
-    fit.sine.assign(modes + 1, 0.0);
+    fit.cosine.assign(system.modes + 1, 0.0);
+    fit.sine.assign(system.modes + 1, 0.0);
     fit.cosine[0] = coefficients[0];
-    for (int m = 1; m <= modes; ++m) {
+    for (int m = 1; m <= system.modes; ++m) {
       fit.cosine[m] = coefficients[2 * m - 1];
       fit.sine[m] = coefficients[2 * m];
     }
-    for (std::size_t q = 0; q < inside.size(); ++q)
-      harmonic_gradient(fit, z[q], c.radius, hx_[inside[q]], hy_[inside[q]]);
   }
+}
+
+void MagnetostaticSolver::interior_harmonic_fields() {
+  // H = grad phi_in of the fits (M7) at each cylinder's particles
+  for (std::size_t k = 0; k < harmonic_.size(); ++k)
+    for (const std::size_t i : fits_[k].inside)
+      harmonic_gradient(harmonic_[k], unit_offset(k, p_.x[i], p_.y[i]), options_.cylinders.radius,
+                        hx_[i], hy_[i]);
 }
 
 void MagnetostaticSolver::near_surface_fluid_fields() {

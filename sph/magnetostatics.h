@@ -46,6 +46,21 @@
 // on r = a. The fit also gives H at the cylinder's particles (in place of M2 there), and
 // (M5) on r = a gives H at fluid particles within one spacing of two surfaces (a gap of
 // about dp, where the same-region stencil of M2 is a single row).
+//
+// Consistent interface flux (interface formulation). The pair term mu_ij (phi_j - phi_i) of
+// (M1, M6) is exact only for a potential linear along the pair's normal to a flat interface;
+// the tangential part and the curvature of the exterior field leave a lattice-dependent error
+// along r = a (a lone cylinder feels a self-force). The consistent term of row i is
+// mu_i (phi_i^c(r_j) - phi_i), phi_i^c the potential of i's side continued to r_j, written as
+//   mu_ij (phi_j - phi_i) + C_ij,
+//   C_ij = mu_i (P_i^c(r_j) - P(r_i)) - mu_ij (P(r_j) - P(r_i)),                        (M8)
+// for every pair whose segment crosses a circle, P the local expansion from the fits (M7):
+// inside cylinder k, phi_in; in the fluid next to it, the exterior potential of (M5) mode by
+// mode, phi_out = c_0 + Re[(1 + beta)/2 (f(z) - c_0) + (1 - beta)/2 (f(1/conj z) - c_0)],
+// f(z) = sum_m (c_m - i s_m) z^m. C_ij goes to the right-hand side and (M1, M6), (M7), (M8)
+// are iterated (defect correction, the matrix stays symmetric) until the fit coefficients
+// change by less than `interface_tolerance` of the largest. The converged potential
+// satisfies row i exactly for any potential of the form (M7) inside and (M8) outside.
 #pragma once
 
 #include "cell_list.h"
@@ -54,6 +69,7 @@
 #include <array>
 #include <complex>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace magchain::sph {
@@ -91,6 +107,8 @@ struct MagnetostaticOptions {
   double solver_tolerance = 1e-10;
   int max_iterations = 0; // 0: 10 x unknowns
   MagnetostaticFormulation formulation = MagnetostaticFormulation::paper;
+  double interface_tolerance = 1e-8; // defect correction (M8): relative change of the fits
+  int interface_max_corrections = 100;
   MagnetostaticCylinders cylinders; // needed by the interface formulation
 };
 
@@ -100,6 +118,8 @@ struct MagnetostaticSolution {
   double residual = 0;        // |b - A phi| / |b| reached by CG
   double symmetry_defect = 0; // max |A - A^T| / max |A| of the scaled matrix (round-off)
   std::size_t unknowns = 0, nonzeros = 0;
+  int interface_corrections = 0; // defect-correction passes of (M8), 0 for the paper's
+  double interface_change = 0;   // last relative change of the fits (M7)
   double assembly_time = 0, solve_time = 0, gradient_time = 0; // [s]
 };
 
@@ -140,7 +160,14 @@ private:
                                                  double beta, double mu0, int ring_points) const;
   double segment_permeability(std::size_t i, double dx, double dy) const;
   void near_cylinders();
-  void interior_harmonic_fits();
+  void fit_interior_harmonics();
+  void
+  interface_defect_correction(const std::function<void(const std::vector<double>&)>& solve_with,
+                              std::size_t unknowns);
+  void interior_harmonic_fields();
+  double interior_potential(std::size_t k, double x, double y) const;
+  double exterior_potential(std::size_t k, double x, double y) const;
+  std::complex<double> unit_offset(std::size_t k, double x, double y) const;
   void near_surface_fluid_fields();
   CylinderMaxwellLoad harmonic_surface_load(std::size_t k, double beta, double mu0,
                                             int ring_points) const;
@@ -159,6 +186,22 @@ private:
     std::vector<double> cosine, sine; // c_m, s_m of (M7), m = 0..M (sine[0] unused)
   };
   std::vector<HarmonicFit> harmonic_; // per cylinder, after solve()
+  struct FitSystem {                  // least squares of (M7) for one cylinder
+    std::vector<std::size_t> inside;  // its particles (sorted indices)
+    int modes = 0;                    // M
+    std::vector<double> design;       // count x (2M + 1), row-major
+    std::vector<double> gram;         // Cholesky factor of design^T design
+  };
+  std::vector<FitSystem> fits_;
+  struct InterfacePair {         // a pair of (M1) whose segment crosses a circle (M8)
+    std::uint32_t row, i, j;     // unknown of i; sorted particle indices
+    double weight, permeability; // w_ij / mu_ij of (M1) scaled; mu_ij of (M6)
+    double dx, dy;               // r_i - r_j (periodic)
+  };
+  double interface_flux_correction(const InterfacePair& pair) const;
+  std::vector<InterfacePair> interface_pairs_;
+  /// f(z) = sum_m (c_m - i s_m) z^m of (M7): phi_in = Re f
+  static std::complex<double> harmonic_value(const HarmonicFit& fit, std::complex<double> z);
   /// H = grad phi_in of (M7) at z = (r - c) / a
   static void harmonic_gradient(const HarmonicFit& fit, std::complex<double> z, double radius,
                                 double& hx, double& hy);

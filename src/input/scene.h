@@ -81,7 +81,7 @@ struct LubricationSettings {
   bool walls = true;                     // also between cylinders and the walls
 };
 
-enum class SPHMagneticFormulation { paper, interface }; // sph/magnetostatics.h (M1-M5), (M6-M7)
+enum class SPHMagneticFormulation { paper, interface }; // sph/magnetostatics.h (M1-M5), (M6-M8)
 
 struct MagneticSettings {
   MagneticSolverKind solver = MagneticSolverKind::none;

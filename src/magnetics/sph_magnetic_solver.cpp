@@ -136,8 +136,10 @@ MagneticForceReport SPHMagneticSolver::compute(const std::vector<std::array<doub
           << " on the surface from the interior field (gap below two kernel supports)\n";
     }
     if (interface)
-      err << "sph: interface formulation (M6-M7), " << (loads.empty() ? 0 : loads[0].harmonic_modes)
-          << " harmonic modes per cylinder\n";
+      err << "sph: interface formulation (M6-M8), " << (loads.empty() ? 0 : loads[0].harmonic_modes)
+          << " harmonic modes per cylinder, " << s.interface_corrections
+          << " flux-correction passes (last change " << std::setprecision(2) << s.interface_change
+          << ")\n";
     if (!interface)
       report.method = interior == 0              ? "sph-ring"
                       : interior == loads.size() ? "sph-surface"

@@ -48,39 +48,70 @@ std::string vertical_pair(double gap) {
 } // namespace
 
 // One cylinder in a wide channel (20 a x 20 a): inside, the exact 2D field is uniform,
-// H_in = 2 H0 / (2 + chi) e_y (walls and periodic images change it little). Every particle
-// of the cylinder carries the field of the harmonic fit (M7): within r < a/2 it converges to
-// H_in; the surface layer, where H is tangential, keeps a deviation of a few per cent (2.3 %
-// at a/dp = 12.5, 2.7 % at 18.75: the interface error of M6 in the outermost potentials).
+// H_in = 2 H0 / (2 + chi) e_y in free space (the walls and periodic images raise it by a few
+// tenths of a per cent and keep it uniform to about 1e-4). Every particle of the cylinder
+// carries the field of the harmonic fit (M7); with the consistent flux (M8) the field is
+// uniform over the whole cylinder, surface layer included, and the same at both resolutions.
 // F_x and the torque vanish by mirror symmetry.
 TEST(SPHInterfaceFormulation, UniformFieldThroughOneCylinder) {
   const double side = 20 * a, chi = 1.0;
   const double exact = 2.0 * field / (2.0 + chi);
-  std::vector<double> worst; // r < a/2
+  std::vector<double> means;
   for (const double resolution : {12.5, 18.75}) {
     const Scene scene = interface_scene(side, side, point(0.5 * side, 0.5 * side), chi, resolution);
     SPHMagneticSolver solver(scene);
     const MagneticForceReport r = solver.compute(scene.particles.centers);
     EXPECT_EQ(r.method, "sph-interface");
     const auto& f = solver.last_field();
-    double largest = 0, inner = 0;
+    double sum = 0;
+    int count = 0;
     for (std::size_t i = 0; i < f.x.size(); ++i)
       if (f.region[i] == 1) {
-        const double deviation = std::max(std::abs(f.hx[i]), std::abs(f.hy[i] - exact));
-        largest = std::max(largest, deviation);
-        if (std::hypot(f.x[i] - 0.5 * side, f.y[i] - 0.5 * side) < 0.5 * a)
-          inner = std::max(inner, deviation);
+        sum += f.hy[i];
+        ++count;
       }
-    std::cout << "a/dp = " << resolution << ": max |H - H_in| / H_in: " << inner / exact
-              << " (r < a/2), " << largest / exact << " (all cylinder particles)\n";
-    EXPECT_LT(inner, 0.01 * exact);
-    EXPECT_LT(largest, 0.03 * exact);
-    worst.push_back(inner);
+    const double mean = sum / count;
+    double spread = 0;
+    for (std::size_t i = 0; i < f.x.size(); ++i)
+      if (f.region[i] == 1)
+        spread = std::max(spread, std::hypot(f.hx[i], f.hy[i] - mean));
+    std::cout << "a/dp = " << resolution
+              << ": mean H_y / H_in(free space) - 1 = " << mean / exact - 1
+              << ", max |H - mean| / H_in = " << spread / exact << "\n";
+    EXPECT_LT(std::abs(mean / exact - 1), 0.005);
+    EXPECT_LT(spread, 1e-3 * exact);
+    means.push_back(mean);
     const double scale = mu0 * field * field * a;
     EXPECT_LT(std::abs(r.loads[0].force_x), 1e-9 * scale);
     EXPECT_LT(std::abs(r.loads[0].torque_z), 1e-9 * scale * a);
   }
-  EXPECT_LT(worst[1], worst[0]);
+  EXPECT_LT(std::abs(means[1] - means[0]), 1e-4 * exact);
+}
+
+// One cylinder in the 8a x 20a channel, its centre a quarter spacing off the lattice's mirror
+// line in x (the channel is periodic in x: the exact Fx is zero whatever the offset; Fy is
+// zero by mirror symmetry about y = H/2). The lattice-dependent part of the pair fluxes
+// across r = a acts like a lopsided cylinder and gives a self-force; with the consistent
+// flux (M8) it stays below 3e-3 (dp/a)^2 mu0 H0^2 a (the gap-a pair force is 0.052
+// mu0 H0^2 a at chi = 1), at chi = 1 and 100.
+TEST(SPHInterfaceFormulation, LoneCylinderSelfForceFallsWithResolution) {
+  const double length = 8 * a, height = 20 * a, scale = mu0 * field * field * a;
+  for (const double chi : {1.0, 100.0})
+    for (const double resolution : {6.0, 12.5, 18.75}) {
+      if (chi > 1 && resolution > 12.5)
+        continue;
+      const double dp = a / resolution;
+      const Scene scene = interface_scene(
+          length, height, point(0.5 * length + 0.25 * dp, 0.5 * height), chi, resolution);
+      SPHMagneticSolver solver(scene);
+      const MagneticForceReport r = solver.compute(scene.particles.centers);
+      const double fx = r.loads[0].force_x / scale, fy = r.loads[0].force_y / scale;
+      const double bound = 3e-3 / (resolution * resolution);
+      std::cout << "chi = " << chi << ", a/dp = " << resolution << ": Fx = " << fx
+                << ", Fy = " << fy << " mu0 H0^2 a (bound " << bound << ")\n";
+      EXPECT_LT(std::abs(fx), bound);
+      EXPECT_LT(std::abs(fy), 1e-9);
+    }
 }
 
 // A pair along H0 at a gap of one particle spacing, mirror-symmetric about the channel's

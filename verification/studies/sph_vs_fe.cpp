@@ -19,7 +19,7 @@
 // channel, {6, 9, 12.5, 18.75, 25} in the box, and the pairs at gap a at chi 1 and 100 in a box
 // of 40 a at a/dp {6, 9, 12.5} (full); --quick: a subset (below).
 // Every SPH row is solved with both formulations (Magnetics/SPH formulation = paper, the
-// paper's (M1-M5), and interface, (M6-M7), sph/magnetostatics.h). Table sph-vs-fe-chains: the
+// paper's (M1-M5), and interface, (M6-M8), sph/magnetostatics.h). Table sph-vs-fe-chains: the
 // chain rows at a/dp = 12.5, 18.75, 25 side by side with the observed order of convergence.
 // An SPH solve whose CG does not converge gives a row that says so ("SPH failed: ...").
 // Relative error: max_i |F_i - F_i^ref| / max_i |F_i^ref| over the cylinders; the quantity
@@ -199,11 +199,13 @@ const char* sph_notes =
     "gap exceeds one kernel support, else on the surface r = a from the MLS fit of the "
     "cylinder's own particle field and the interface conditions (sph/magnetostatics.h, M3-M5; "
     "force_method: sph-ring, sph-surface, or sph-ring+surface when the cylinders differ). "
-    "formulation interface (M6-M7, force_method sph-interface): the same Laplacian with the "
+    "formulation interface (M6-M8, force_method sph-interface): the same Laplacian with the "
     "pair permeability the series mean of mu along the pair's segment through the exact "
-    "circles r = a; forces from a least-squares harmonic fit (a/dp modes) of each cylinder's "
-    "interior potential, H on r = a from the interface conditions with the exact normal, "
-    "Maxwell stress on r = a; "
+    "circles r = a, and for the pairs that cross a circle the consistent flux of M8 (the "
+    "potential of each side continued across r = a from the fits, by defect correction with "
+    "Anderson mixing to a relative change of 1e-8); forces from a least-squares harmonic fit "
+    "(a/dp modes) of each cylinder's interior potential, H on r = a from the interface "
+    "conditions with the exact normal, Maxwell stress on r = a; "
     "Wendland C2, h = 1.3 dp. Reference (reference, relative_error): deal.II FE of the same "
     "domain, Q3, cylinder mesh size a/10, 6 cells per gap, volume force formula. Relative "
     "error: max_i |F_i - F_i^ref| / max_i |F_i^ref|. Domains: channel 8a x 20a (L = 10 mm, "
