@@ -346,8 +346,8 @@ void parse_lubrication(ParameterHandler& prm, Scene& scene, GivenInputs& given) 
 void declare_magnetics(ParameterHandler& prm) {
   prm.declare_entry(
       "solver", "none", Selection("fe|sph|none"),
-      "fe: deal.II finite elements (default for magnetic cases); sph: the paper's SPH "
-      "solver; none: no magnetic forces");
+      "fe: deal.II finite elements (default for magnetic cases); sph: SPH magnetostatics "
+      "(see SPH formulation); none: no magnetic forces");
   const MagneticSettings defaults;
   prm.declare_entry("applied field", default_text(defaults.applied_field), quantity_with_unit,
                     "Uniform applied field H0 along y [A/m]. While Mason number is not 0, "
@@ -362,13 +362,14 @@ void declare_magnetics(ParameterHandler& prm) {
   prm.declare_entry("re-solve distance", default_text(defaults.resolve_distance), Double(0),
                     "Coupled runs: re-solve the field when a cylinder centre has moved this "
                     "fraction of the radius since the last solve; the forces are held between");
-  prm.declare_entry("SPH formulation", "paper", Selection("paper|interface"),
-                    "SPH magnetics (sph/magnetostatics.h): paper: the paper's harmonic-mean "
+  prm.declare_entry("SPH formulation", "interface", Selection("paper|interface"),
+                    "SPH magnetics (sph/magnetostatics.h): interface: the flux through the "
+                    "exact circles r = a, made consistent across them by the potential of each "
+                    "side continued from the fits, and the loads from a harmonic fit of each "
+                    "cylinder's interior potential and the interface conditions (M6-M8), for "
+                    "gaps down to one particle spacing; paper: the paper's harmonic-mean "
                     "Laplacian on the lattice staircase, Maxwell stress on a fluid circle or "
-                    "from the interior particle field (M1-M5); interface: the flux through the "
-                    "exact circles r = a and the loads from a harmonic fit of each cylinder's "
-                    "interior potential and the interface conditions (M6-M7), for gaps down to "
-                    "one particle spacing");
+                    "from the interior particle field (M1-M5)");
   prm.enter_subsection("FE");
   declare_fe_parameters(prm);
   prm.leave_subsection();

@@ -90,7 +90,7 @@ struct MagneticSettings {
   double mason_number = 0.0;                // if > 0, H0 is derived from it (eq. 8)
   std::string wall_condition = "dirichlet"; // phi = 0 at y = 0, H0 H at y = H
   double resolve_distance = 0.005;          // re-solve when a center moved this fraction of a
-  SPHMagneticFormulation sph_formulation = SPHMagneticFormulation::paper;
+  SPHMagneticFormulation sph_formulation = SPHMagneticFormulation::interface;
 };
 
 struct SPHSettings {

@@ -1,4 +1,5 @@
-// SPH magnetostatics (sph/magnetostatics.h) through the SPH adapter of the magnetic-solver
+// SPH magnetostatics (sph/magnetostatics.h), the paper's formulation (Magnetics/SPH
+// formulation = paper, M1-M5), through the SPH adapter of the magnetic-solver
 // interface: exact uniform field, the single-cylinder interior field and zero force,
 // Newton's third law for a pair, convergence of the pair force towards the FE force (and the
 // FE force against the free-space multipole: the channel is wide, walls and images far away).
@@ -43,6 +44,7 @@ Scene channel_scene(double length, double height, const std::string& centers, do
                                   "Particles/radius=" + number(a),
                                   "Particles/susceptibility=" + number(chi),
                                   "Magnetics/solver=sph",
+                                  "Magnetics/SPH formulation=paper",
                                   "Magnetics/applied field=" + number(field),
                                   "SPH/particles per radius=" + number(resolution)};
   if (!centers.empty())

@@ -112,7 +112,7 @@ int run_table1(const StudyOptions& options) {
       "the limit was 3); steady_reached: three "
       "successive windows within 2e-3. magnetics: fe (deal.II), sph (the paper's SPH "
       "formulation), sph-interface (Magnetics/SPH formulation = interface, sph/magnetostatics.h "
-      "M6-M7). viscous_step: explicit, dt <= 0.0625 h^2/nu; implicit, "
+      "M6-M8). viscous_step: explicit, dt <= 0.0625 h^2/nu; implicit, "
       "the backward-Euler viscous step (sph/implicit_viscosity.h), dt from the acoustic CFL "
       "and contact limits; crank-nicolson (monolithic): the theta = 1/2 step with the "
       "cylinders' velocities solved with the fluid's (SPH/body coupling = monolithic); explicit "
@@ -141,6 +141,8 @@ int run_table1(const StudyOptions& options) {
             "Output/directory=" + directory};
         if (interface)
           overrides.push_back("Magnetics/SPH formulation=interface");
+        else if (c.magnetics == "sph")
+          overrides.push_back("Magnetics/SPH formulation=paper");
         if (c.crank_nicolson_monolithic)
           overrides.push_back("SPH/body coupling=monolithic");
         if (c.explicit_transport_shift)
