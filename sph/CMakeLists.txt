@@ -13,6 +13,9 @@ if(MAGCHAIN_NATIVE)
   # the ideal (EIGEN_DEFAULT_ALIGN_BYTES = max(ideal, EIGEN_MAX_ALIGN_BYTES)): memory Eigen
   # allocates in sph/ must not be freed outside it. So sph/'s interfaces pass no Eigen
   # objects (plain std::vector; Eigen::Map inside), and its Eigen temporaries stay local.
+  # Nor may sph/ emit out-of-line dense decompositions that libgmsh (built with Eigen) also
+  # exports, e.g. ColPivHouseholderQR<MatrixXd>: the executable's copy interposes on gmsh's
+  # and mixes the two heap alignments (a crash inside gmsh's meshing).
   target_compile_definitions(magchain_sph PRIVATE EIGEN_MAX_ALIGN_BYTES=16
                                                   EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 endif()

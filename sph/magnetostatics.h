@@ -36,10 +36,9 @@
 // the series (harmonic) mean of mu along the segment r_i r_j,
 //   1 / mu_ij = (1 - sum_k f_k) / mu_f + sum_k f_k / mu_k,                             (M6)
 // f_k the fraction of the segment inside cylinder k (exact chord), in place of the midpoint
-// harmonic mean of (M1). For a flat interface this pair flux is exact for the piecewise-linear
-// potential with mu dphi/dn continuous, whatever the pair's angle; pairs of two cylinders
-// across a gap see the fluid in the gap. Loads: phi inside cylinder k is harmonic, so it is fit
-// (least squares over the cylinder's particles) by
+// harmonic mean of (M1); pairs of two cylinders across a gap see the fluid in the gap, and
+// (M8) below makes the flux of the pairs across a circle consistent. Loads: phi inside cylinder k
+// is harmonic, so it is fit (least squares over the cylinder's particles) by
 //   phi_in = c_0 + sum_{m=1}^{M} (r/a)^m (c_m cos m theta + s_m sin m theta),           (M7)
 // M = a/dp (at most a quarter of the particles); H_in = grad phi_in on r = a, the exterior
 // field from the interface conditions (M5) with the exact normal, and T(H_out) n integrated
@@ -87,7 +86,7 @@ struct MagnetostaticParticles {
 
 enum class MagnetostaticFormulation {
   paper,    // (M1), loads (M3-M5): the paper's harmonic mean at the midpoint
-  interface // (M6), loads (M7): exact circles in the flux, interior harmonic fit
+  interface // (M6, M8), loads (M7): exact circles in a consistent flux, interior harmonic fit
 };
 
 /// The exact cylinders of the interface formulation (unused by the paper's).
