@@ -346,14 +346,18 @@ void MagnetostaticSolver::interface_defect_correction(
   };
   AndersonMixing mixing(5);
   std::vector<double> x = pack();
-  std::vector<double> correction(unknowns);
+  std::vector<double> correction(unknowns), pair_terms(interface_pairs_.size());
   int pass = 0;
   double change = 0;
   for (pass = 1; pass <= options_.interface_max_corrections; ++pass) {
     unpack(x);
+    const std::int64_t pairs = static_cast<std::int64_t>(interface_pairs_.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t q = 0; q < pairs; ++q)
+      pair_terms[q] = interface_pairs_[q].weight * interface_flux_correction(interface_pairs_[q]);
     std::fill(correction.begin(), correction.end(), 0.0);
-    for (const InterfacePair& q : interface_pairs_)
-      correction[q.row] += q.weight * interface_flux_correction(q);
+    for (std::size_t q = 0; q < interface_pairs_.size(); ++q)
+      correction[interface_pairs_[q].row] += pair_terms[q];
     solve_with(correction);
     fit_interior_harmonics();
     const std::vector<double> g = pack();
