@@ -66,6 +66,40 @@ WCSPHSolver disordered_solver(unsigned seed, double jitter_fraction, double visc
   return WCSPHSolver(std::move(box.particles), fluid, geometry, 2);
 }
 
+// Fluid between the walls of `box` under gravity g, damped by its viscosity (the speed of
+// sound 10 sqrt(g H) keeps the hydrostatic compression at 1 %).
+FluidModel fluid_under_gravity(const Box& box, double g) {
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 0.1; // damps the acoustic start-up oscillation
+  fluid.body_force_y = -g;
+  fluid.speed_of_sound = 10 * std::sqrt(g * box.height);
+  return fluid;
+}
+
+// Runs `steps` steps with the walls at rest; the weight the walls carry, averaged over the
+// last `averaged` steps (NaN after a failed step).
+double weight_carried_by_walls(WCSPHSolver& solver, int steps, int averaged) {
+  std::vector<RigidMotion> motions(2);
+  std::vector<RigidDisplacement> displacements(2);
+  const double dt = solver.stable_time_step(0.25, 0.125);
+  double weight_carried = 0;
+  for (int step = 0; step < steps; ++step) {
+    if (!solver.evaluate(motions).ok) {
+      ADD_FAILURE() << "step " << step << " failed";
+      return std::nan("");
+    }
+    if (step >= steps - averaged) // the loads of the evaluation at t_n
+      weight_carried -=
+          (solver.body_loads()[0].force_y + solver.body_loads()[1].force_y) / averaged;
+    if (!solver.advance(dt, displacements, motions).ok) {
+      ADD_FAILURE() << "step " << step << " failed";
+      return std::nan("");
+    }
+  }
+  return weight_carried;
+}
+
 } // namespace
 
 TEST(ChannelLattice, FillsChannelAndWalls) {
@@ -159,12 +193,8 @@ TEST(Momentum, FluidAndWallsExchangeExactlyOppositeForces) {
 TEST(Momentum, FluidAtRestStaysAtRestUnderGravity) {
   // Hydrostatic balance: walls carry the weight, the fluid does not start to move.
   Box box = make_box();
-  FluidModel fluid;
-  fluid.rest_density = 1000;
-  fluid.viscosity = 0.1; // damps the acoustic start-up oscillation
   const double g = 0.1;
-  fluid.body_force_y = -g;
-  fluid.speed_of_sound = 10 * std::sqrt(g * box.height);
+  const FluidModel fluid = fluid_under_gravity(box, g);
   for (std::size_t i = 0; i < box.particles.size(); ++i)
     if (box.particles.is_fluid(i))
       box.particles.rho[i] = 1000 + 1000 * g * (box.height - box.particles.y[i]) /
@@ -172,18 +202,7 @@ TEST(Momentum, FluidAtRestStaysAtRestUnderGravity) {
   SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
                           Kernel::wendland_c2};
   WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
-  std::vector<RigidMotion> motions(2);
-  std::vector<RigidDisplacement> displacements(2);
-  const double dt = solver.stable_time_step(0.25, 0.125);
-  double weight_carried = 0;
-  const int steps = 800, averaged = 400;
-  for (int step = 0; step < steps; ++step) {
-    ASSERT_TRUE(solver.evaluate(motions).ok);
-    if (step >= steps - averaged)
-      weight_carried -=
-          (solver.body_loads()[0].force_y + solver.body_loads()[1].force_y) / averaged;
-    ASSERT_TRUE(solver.advance(dt, displacements, motions).ok);
-  }
+  const double weight_carried = weight_carried_by_walls(solver, 800, 400);
   const double weight = 1000 * g * box.length * box.height;
   EXPECT_LT(solver.last_rates().max_speed, 1e-3 * std::sqrt(g * box.height));
   EXPECT_NEAR(weight_carried, weight, 0.01 * weight); // the walls carry the fluid's weight
@@ -485,28 +504,13 @@ TEST(SummationDensity, TheFluidCompressesUnderGravityUntilTheWallsCarryItsWeight
   // it: the summed density then grows downwards by rho0 g / c^2 per unit depth (hydrostatics),
   // and the walls carry the weight.
   Box box = make_box();
-  FluidModel fluid;
-  fluid.rest_density = 1000;
-  fluid.viscosity = 0.1; // damps the acoustic oscillation of the start
-  fluid.summation_density = true;
   const double g = 0.1;
-  fluid.body_force_y = -g;
-  fluid.speed_of_sound = 10 * std::sqrt(g * box.height);
+  FluidModel fluid = fluid_under_gravity(box, g);
+  fluid.summation_density = true;
   SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
                           Kernel::wendland_c2};
   WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
-  std::vector<RigidMotion> motions(2);
-  std::vector<RigidDisplacement> displacements(2);
-  const double dt = solver.stable_time_step(0.25, 0.125);
-  double weight_carried = 0;
-  const int steps = 3000, averaged = 1000;
-  for (int step = 0; step < steps; ++step) {
-    ASSERT_TRUE(solver.evaluate(motions).ok);
-    if (step >= steps - averaged)
-      weight_carried -=
-          (solver.body_loads()[0].force_y + solver.body_loads()[1].force_y) / averaged;
-    ASSERT_TRUE(solver.advance(dt, displacements, motions).ok);
-  }
+  const double weight_carried = weight_carried_by_walls(solver, 3000, 1000);
   const double weight = 1000 * g * box.length * box.height;
   EXPECT_NEAR(weight_carried, weight, 0.01 * weight);
   // the density gradient: a least-squares slope over the fluid away from the walls
