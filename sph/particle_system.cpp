@@ -5,40 +5,21 @@
 
 namespace magchain::sph {
 
-void ParticleArrays::resize(std::size_t n) {
-  for (auto* a : {&x,
-                  &y,
-                  &vx,
-                  &vy,
-                  &rho,
-                  &mass,
-                  &volume,
-                  &density,
-                  &velocity_x,
-                  &velocity_y,
-                  &pressure,
-                  &viscous_vx,
-                  &viscous_vy,
-                  &ax,
-                  &ay,
-                  &drho_dt,
-                  &inverse_viscous_moment_next,
-                  &shift_vx,
-                  &shift_vy,
-                  &transport_ax,
-                  &transport_ay,
-                  &viscous_coupling,
-                  &current_volume,
-                  &force_x,
-                  &force_y,
-                  &continuity_sum,
-                  &moment_sum,
-                  &lever_torque})
+void ParticleState::resize(std::size_t n) {
+  for (auto* a : {&x, &y, &vx, &vy, &rho, &mass, &volume, &shift_vx, &shift_vy, &ax, &ay, &drho_dt})
     a->resize(n, 0.0);
   inverse_viscous_moment.resize(n, 1.0);
   kind.resize(n, 0);
   body.resize(n, -1);
   id.resize(n, 0);
+}
+
+void ParticleArrays::resize(std::size_t n) {
+  ParticleState::resize(n);
+  for (auto* a : {&density, &velocity_x, &velocity_y, &pressure, &viscous_vx, &viscous_vy,
+                  &inverse_viscous_moment_next, &transport_ax, &transport_ay, &viscous_coupling,
+                  &current_volume, &force_x, &force_y, &continuity_sum, &moment_sum, &lever_torque})
+    a->resize(n, 0.0);
 }
 
 void ParticleArrays::push_back(double px, double py, double pvx, double pvy, double prho,
@@ -78,7 +59,7 @@ void permute_array(std::vector<T>& data, std::vector<T>& buffer,
 }
 } // namespace
 
-void ParticleArrays::permute(const std::vector<std::uint32_t>& order, ParticleArrays& scratch) {
+void ParticleArrays::permute(const std::vector<std::uint32_t>& order, ParticleState& scratch) {
   permute_array(x, scratch.x, order);
   permute_array(y, scratch.y, order);
   permute_array(vx, scratch.vx, order);
@@ -92,7 +73,7 @@ void ParticleArrays::permute(const std::vector<std::uint32_t>& order, ParticleAr
   permute_array(inverse_viscous_moment, scratch.inverse_viscous_moment, order);
   permute_array(shift_vx, scratch.shift_vx, order);
   permute_array(shift_vy, scratch.shift_vy, order);
-  // Leap-frog needs last step's rates: they travel with the particles too.
+  // the leap-frog's last rates
   permute_array(ax, scratch.ax, order);
   permute_array(ay, scratch.ay, order);
   permute_array(drho_dt, scratch.drho_dt, order);

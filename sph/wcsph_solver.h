@@ -124,7 +124,7 @@ private:
   StepProblem evaluate_with(const KernelType& kernel, const std::vector<RigidMotion>& motions);
 
   ParticleArrays particles_;
-  ParticleArrays scratch_;
+  ParticleState scratch_; // the re-sort's buffer
   CellList cells_;
   std::vector<std::uint32_t> order_;
   FluidModel fluid_;
