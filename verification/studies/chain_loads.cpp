@@ -56,6 +56,9 @@ std::vector<LoadCase> load_cases(bool quick) {
     for (double r : quick ? std::vector<double>{6} : std::vector<double>{6, 9})
       for (const auto& v : variants)
         cases.push_back({m, v, r});
+  if (!quick) // the projection-film's pull error against resolution (no FE: affordable)
+    for (Mode m : {Mode::held, Mode::turning})
+      cases.push_back({m, "projection-film", 12.5});
   return cases;
 }
 
