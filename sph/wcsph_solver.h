@@ -6,7 +6,8 @@
 //   x^{n+1} = x^n + dt v^{n+1/2}                                                   (advance)
 // With the transport velocity (fluid_forces.h) the particles move with
 //   v~^{n+1/2} = v^{n+1/2} + dt/2 b^n,  x^{n+1} = x^n + dt v~^{n+1/2}
-// (the velocity-Verlet form of Adami, Hu & Adams 2013, section 3.3).
+// (the velocity-Verlet form of Adami, Hu & Adams 2013, section 3.3). With the summed density
+// (FluidModel::summation_density) rho^n comes from the positions x^n instead.
 // Boundary particles move rigidly with their body (displacements given by the caller).
 #pragma once
 
@@ -47,7 +48,7 @@ struct FluidModel {
   PressurePreconditioner projection_preconditioner = PressurePreconditioner::jacobi;
   // Density by summation, rho_i = m_i sum_j W_ij / S over fluid and boundary particles, with
   // S = V sum_lattice W of the square lattice of spacing sqrt(V) the run starts from, so that
-  // the rest state has rho0 (Adami, Hu & Adams 2013, eq. 4). Else the continuity equation.
+  // the rest state has rho0 (Adami, Hu & Adams 2013). Else the continuity equation.
   bool summation_density = false;
 };
 
