@@ -129,6 +129,10 @@ JsonObject CoupledRun::summary(double t_final, const std::vector<double>& sigma)
                            result_.implicit_viscous_iterations_max,
                            result_.implicit_viscous_residual_max, result_.implicit_viscous_steps));
   summary.set("pressure_step", scene_.sph.projection ? "projection" : "equation of state");
+  if (!scene_.sph.projection)
+    summary.set("density", scene_.sph.summation_density ? "summation" : "continuity");
+  else
+    summary.set("pressure_density_relaxation", scene_.sph.projection_density_relaxation);
   if (scene_.sph.projection)
     summary.set("pressure_solve",
                 solve_json(scene_.sph.projection_tolerance, result_.pressure_iterations,
