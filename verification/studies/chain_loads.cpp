@@ -8,8 +8,10 @@
 // 0.00625: Stokes flow to 1e-2). Per cylinder the table compares the mean hydrodynamic force and
 // torque of the last 0.5 strain of the run (every step) with Stokes'; force_error_over_max is
 // |F_sph - F_stokes| over the largest Stokes force of the chain. pull_*: the force along the
-// chain's axis (up the chain), whose values at the two end cylinders pull the chain apart.
+// chain's axis (up the chain), whose values at the two end cylinders pull the chain apart;
+// pull_magnetic: the FE magnetic force along it at Mn = 0.16, which holds them together.
 #include "src/input/scene.h"
+#include "src/magnetics/fe_magnetic_solver.h"
 #include "src/run/simulation.h"
 #include "verification/case_runner.h"
 #include "verification/reference/stokes_chain.h"
@@ -57,8 +59,9 @@ std::vector<LoadCase> load_cases(bool quick) {
       for (const auto& v : variants)
         cases.push_back({m, v, r});
   if (!quick) // the projection-film's pull error against resolution (no FE: affordable)
-    for (Mode m : {Mode::held, Mode::turning})
-      cases.push_back({m, "projection-film", 12.5});
+    for (double r : {12.5, 18.75})
+      for (Mode m : {Mode::held, Mode::turning})
+        cases.push_back({m, "projection-film", r});
   return cases;
 }
 
@@ -77,6 +80,9 @@ struct Reference {
   unsigned int refinements = 0;
   double gdot = 0;               // the scene's shear rate (the reference ran at 1 1/s) [1/s]
   double axis_x = 0, axis_y = 0; // the chain's axis, up the chain
+  // per cylinder the FE magnetic force along the axis at the scene's Mason number (0.16):
+  // what holds the end cylinders against the pull [N/m]
+  std::vector<double> magnetic_pull;
 
   const reference::ChainFlow& flow(Mode m) const {
     return m == Mode::held ? stokes.fixed : stokes.torque_free;
@@ -112,6 +118,13 @@ Reference solve_reference(bool quick) {
   options.stokes.refinements = ref.refinements = quick ? 1 : 2;
   std::cerr << "chain-loads: Stokes flow on the chain ...\n";
   ref.stokes = reference::solve_channel_chain(ref.channel, options);
+  const Scene magnetic = read_scene(
+      "cases/table1_chain8.prm",
+      {"Particles/chain cylinders=0", "Particles/centers=" + centers_setting(ref.channel.centers)});
+  FEMagneticSolver fe(magnetic);
+  fe.set_report(false);
+  for (const auto& load : fe.compute(magnetic.particles.centers).loads)
+    ref.magnetic_pull.push_back(load.force_x * ref.axis_x + load.force_y * ref.axis_y);
   return ref;
 }
 
@@ -146,6 +159,7 @@ const std::vector<std::string> columns = {"mode",
                                           "pull_sph",
                                           "pull_sph_late",
                                           "pull_stokes",
+                                          "pull_magnetic",
                                           "rate_sph",
                                           "rate_stokes",
                                           "sigma_star_sph",
@@ -187,6 +201,7 @@ std::vector<std::vector<std::string>> case_rows(const LoadCase& c, const RunResu
                     pull(m.force_x, m.force_y),
                     pull(late.force_x, late.force_y),
                     pull(fx, fy),
+                    N::number(ref.magnetic_pull[i], 5),
                     N::number(rate_sph / (-0.5 * gdot), 4),
                     N::number(rate_stokes / -0.5, 4),
                     N::number(r.steady.sigma_star, 5),
@@ -216,7 +231,10 @@ std::string study_notes(const Reference& ref, double end_strain) {
          " 1/s). Variants as in verify time-to-solution (verification/time_integrations.h). "
          "force_error_over_max: |F_sph - F_stokes| / max_k |F_stokes,k|. pull: the force along "
          "the chain's axis, up the chain (pull_sph_late: its mean over the last half of the "
-         "window; a difference says the load still drifts). rate: the turning rate over "
+         "window; a difference says the load still drifts). pull_magnetic: the FE magnetic force "
+         "along the axis at the same centres and the scene's Mason number (0.16), which holds "
+         "the end cylinders in the free chain while pull_sph + pull_magnetic > 0 at cylinder 1. "
+         "rate: the turning rate over "
          "-gdot/2 (SPH: its mean over the same steps). Cylinder 1 is the lowest.";
 }
 
