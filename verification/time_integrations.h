@@ -39,7 +39,14 @@ inline const std::vector<Integration>& time_integrations() {
        {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
         "Contact/implicit=true", "SPH/implicit viscous preconditioner=two-level",
         "SPH/pressure preconditioner=two-level", "SPH/pressure density relaxation=0",
-        "Lubrication/cutoff=1"}}};
+        "Lubrication/cutoff=1"}},
+      // projection-film with the film below two spacings, where the gap holds at most one
+      // layer of fluid particles, so that at a/dp = 18.75 (gap: one spacing) it still acts
+      {"projection-wide-film",
+       {"SPH/viscous step=implicit", "SPH/pressure step=projection", "SPH/body coupling=monolithic",
+        "Contact/implicit=true", "SPH/implicit viscous preconditioner=two-level",
+        "SPH/pressure preconditioner=two-level", "SPH/pressure density relaxation=0",
+        "Lubrication/cutoff=2"}}};
   return list;
 }
 

@@ -59,9 +59,11 @@ std::vector<LoadCase> load_cases(bool quick) {
       for (const auto& v : variants)
         cases.push_back({m, v, r});
   if (!quick) // the projection-film's pull error against resolution (no FE: affordable)
-    for (double r : {12.5, 18.75})
-      for (Mode m : {Mode::held, Mode::turning})
+    for (Mode m : {Mode::held, Mode::turning}) {
+      for (double r : {12.5, 18.75})
         cases.push_back({m, "projection-film", r});
+      cases.push_back({m, "projection-wide-film", 18.75}); // its film acts at a/dp = 18.75
+    }
   return cases;
 }
 

@@ -100,6 +100,9 @@ int run_time_to_solution(const StudyOptions& options) {
         continue;
       if (integration.name == "implicit-summation") // a density variant, for chain-loads
         continue;
+      // the wider film differs from projection-film only where the gap is a spacing or more
+      if (integration.name == "projection-wide-film" && (options.quick || r != 18.75))
+        continue;
       cases.push_back({integration, r});
     }
   cases = select_cases(cases, options);
@@ -125,7 +128,8 @@ int run_time_to_solution(const StudyOptions& options) {
       "same with the coarse correction of sph/coarse_correction.h in both solves; "
       "projection-film, projection-backward-euler without the density-invariance term (SPH/"
       "pressure density relaxation = 0) and with the sub-grid film below one particle spacing "
-      "(Lubrication/cutoff = 1). Runs one "
+      "(Lubrication/cutoff = 1); projection-wide-film, the same with the film below two "
+      "spacings (Lubrication/cutoff = 2; a/dp = 18.75, full run only). Runs one "
       "after the other on 2 threads, on one machine. wall_s_per_strain: the run's wall time "
       "(set-up included) over the strain simulated. magnetic_share: the FE solves' share of "
       "the wall time. Quick rows (quick = 1) stop at gdot t = 0.1 (explicit from a/dp = 12.5: "
