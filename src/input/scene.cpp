@@ -17,6 +17,7 @@
 namespace magchain {
 
 using dealii::ParameterHandler;
+using dealii::Patterns::Anything;
 using dealii::Patterns::Bool;
 using dealii::Patterns::Double;
 using dealii::Patterns::Integer;
@@ -81,22 +82,28 @@ std::pair<double, bool> spacings_or_length(ParameterHandler& prm, const std::str
   }
 }
 
-std::vector<std::array<double, 2>> parse_centers(const std::string& text) {
-  std::vector<std::array<double, 2>> centers;
+// "a S b; a S b; ..." (S: the separator) as {a, b} pairs of quantities of `dimension`.
+std::vector<std::array<double, 2>> parse_pairs(const std::string& text, char separator,
+                                               Dimension dimension, const std::string& parameter,
+                                               const std::string& pair_form) {
+  std::vector<std::array<double, 2>> pairs;
   std::stringstream list(text);
   std::string item;
   while (std::getline(list, item, ';')) {
     item = trim(item);
     if (item.empty())
       continue;
-    const auto comma = item.find(',');
-    if (comma == std::string::npos)
-      throw InputError("Particles/centers: '" + item + "' is not a pair 'x, y'");
-    const double x = parse_quantity(item.substr(0, comma), Dimension::length, "Particles/centers");
-    const double y = parse_quantity(item.substr(comma + 1), Dimension::length, "Particles/centers");
-    centers.push_back(std::array<double, 2>{{x, y}});
+    const auto split = item.find(separator);
+    if (split == std::string::npos)
+      throw InputError(parameter + ": '" + item + "' is not a pair '" + pair_form + "'");
+    pairs.push_back({parse_quantity(item.substr(0, split), dimension, parameter),
+                     parse_quantity(item.substr(split + 1), dimension, parameter)});
   }
-  return centers;
+  return pairs;
+}
+
+std::vector<std::array<double, 2>> parse_centers(const std::string& text) {
+  return parse_pairs(text, ',', Dimension::length, "Particles/centers", "x, y");
 }
 
 std::vector<double> parse_list(const std::string& text, const std::string& parameter) {
@@ -588,12 +595,21 @@ void declare_rheology(ParameterHandler& prm) {
                     "Steady: sigma* is averaged over windows of this strain");
   prm.declare_entry("steady tolerance", default_text(defaults.steady_tolerance), Double(0),
                     "Steady: stop when two successive window averages differ by less than this");
+  prm.declare_entry("reference sigma star", "", Anything(),
+                    "Steady: published sigma* to print beside the run's, as \"Mn: sigma*; ...\" "
+                    "(printed when the scene's Mason number is one of them); empty: none");
+  prm.declare_entry("reference source", "", Anything(),
+                    "Who published reference sigma star, e.g. Kang et al. (2012)");
 }
 
 void parse_rheology(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
   scene.rheology.analysis_periods = prm.get_double("analysis periods");
   scene.rheology.steady_window_strain = prm.get_double("steady window strain");
   scene.rheology.steady_tolerance = prm.get_double("steady tolerance");
+  scene.rheology.reference_sigma_star =
+      parse_pairs(prm.get("reference sigma star"), ':', Dimension::dimensionless,
+                  "Rheology/reference sigma star", "Mn: sigma*");
+  scene.rheology.reference_source = prm.get("reference source");
 }
 
 // ---- Output

@@ -139,6 +139,9 @@ struct RheologySettings {
   double analysis_periods = 1.0;     // SAOS: fit the last K periods
   double steady_window_strain = 0.5; // steady: sigma* averaged over this strain window
   double steady_tolerance = 1e-3;    // relative change of sigma* between windows
+  // a published sigma* per Mason number, printed beside the run's (empty: none)
+  std::vector<std::array<double, 2>> reference_sigma_star; // {Mn, sigma*}
+  std::string reference_source;                            // who published it
 };
 
 struct OutputSettings {

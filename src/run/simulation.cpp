@@ -2,7 +2,10 @@
 
 #include "src/run/coupled_run.h"
 
+#include <cmath>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace magchain {
@@ -22,6 +25,24 @@ int resume_simulation(const std::string& directory) {
   return run_simulation(scene, options);
 }
 
+namespace {
+// The scene's published sigma* at its Mason number, if it has one, and the run's error.
+void print_reference_comparison(const Scene& scene, double sigma_star) {
+  const double mason = scene.dimensionless().mason;
+  for (const auto& [reference_mason, reference] : scene.rheology.reference_sigma_star)
+    if (std::abs(reference_mason - mason) <= 1e-9 * std::abs(reference_mason)) {
+      std::ostringstream line;
+      line << (scene.rheology.reference_source.empty() ? std::string("reference")
+                                                       : scene.rheology.reference_source)
+           << ": sigma* = " << reference << " at Mn = " << reference_mason << "; this run "
+           << std::fixed << std::setprecision(3) << std::showpos
+           << 100 * (sigma_star / reference - 1) << " %";
+      std::cerr << line.str() << "\n";
+      return;
+    }
+}
+} // namespace
+
 int run_simulation(const Scene& scene, const RunOptions& options) {
   const RunResult result = simulate(scene, options);
   if (!result.completed) {
@@ -39,6 +60,8 @@ int run_simulation(const Scene& scene, const RunOptions& options) {
                       ? std::string()
                       : ", chain tilt " + std::to_string(result.chain.tilt_deg) + " deg")
               << "\n";
+  if (scene.flow.mode == FlowMode::steady && result.steady.sigma_star != 0)
+    print_reference_comparison(scene, result.steady.sigma_star);
   return 0;
 }
 

@@ -155,7 +155,8 @@ TEST(CommandLine, CylindersPulledIntoContactStopTheRunWithTheContactNamed) {
       run("run " + std::string(MAGCHAIN_SOURCE_DIR) + "/cases/table1_chain8.prm" +
           " --set \"Particles/chain cylinders=2\" --set \"SPH/particles per radius=4\""
           " --set \"Magnetics/Mason number=0.005\" --set \"Particles/susceptibility=10\""
-          " --set \"Contact/strength=0.001\" --set \"Time/end strain=0.2\" --output " +
+          " --set \"Contact/strength=0.001\" --set \"Time/end strain=0.2\""
+          " --set \"SPH/viscous step=explicit\" --set \"SPH/body coupling=partitioned\" --output " +
           directory.string());
   EXPECT_EQ(outcome.exit_code, 3) << outcome.output;
   EXPECT_NE(outcome.output.find("the contact force did not hold them apart"), std::string::npos)

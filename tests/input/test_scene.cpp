@@ -165,6 +165,22 @@ TEST(Scene, BadInputNamesTheParameter) {
   EXPECT_EQ(error_of("subsection Fluid\n set viscosty = 1\nend\n").find('\n'), std::string::npos);
 }
 
+TEST(Scene, ReferenceSigmaStarIsAListOfMasonNumbersAndValues) {
+  const Scene scene =
+      read_scene_from_string("", {"Rheology/reference sigma star=0.16: 2.704; 0.016: 3.921",
+                                  "Rheology/reference source=Kang et al. (2012)"});
+  ASSERT_EQ(scene.rheology.reference_sigma_star.size(), 2u);
+  EXPECT_DOUBLE_EQ(scene.rheology.reference_sigma_star[0][0], 0.16);
+  EXPECT_DOUBLE_EQ(scene.rheology.reference_sigma_star[0][1], 2.704);
+  EXPECT_DOUBLE_EQ(scene.rheology.reference_sigma_star[1][0], 0.016);
+  EXPECT_DOUBLE_EQ(scene.rheology.reference_sigma_star[1][1], 3.921);
+  EXPECT_EQ(scene.rheology.reference_source, "Kang et al. (2012)");
+  EXPECT_TRUE(read_scene_from_string("").rheology.reference_sigma_star.empty());
+  EXPECT_NE(error_of("", {"Rheology/reference sigma star=0.16 2.704"})
+                .find("Rheology/reference sigma star"),
+            std::string::npos);
+}
+
 TEST(Scene, ANonNumberForATypedEntryIsAOneLineErrorNamingIt) {
   // --set names the section and the entry; a file names the entry and its line.
   const std::string set = error_of("", {"SPH/CFL number=fast"});

@@ -10,6 +10,7 @@
 #include "verification/case_runner.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
+#include "verification/table1_scene.h"
 
 #include <cmath>
 #include <iostream>
@@ -63,7 +64,7 @@ int run_body_coupling(const StudyOptions& options) {
         "SPH/CFL number=" + ResultsTable::number(c.cfl)};
     if (c.explicit_transport_shift)
       overrides.push_back("SPH/transport shift time=explicit");
-    const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
+    const Scene scene = read_table1_scene(overrides);
     RunOptions run_options;
     RunResult r = simulate_case(scene, run_options);
     std::lock_guard<std::mutex> lock(mutex);

@@ -17,6 +17,7 @@
 #include "verification/reference/stokes_chain.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
+#include "verification/table1_scene.h"
 #include "verification/time_integrations.h"
 
 #include <algorithm>
@@ -98,7 +99,7 @@ struct Reference {
 };
 
 Reference solve_reference(bool quick) {
-  const Scene base = read_scene("cases/table1_chain8.prm", {});
+  const Scene base = read_table1_scene({});
   const double a = base.particles.radius, H = base.domain.height, L = base.domain.length;
   // the scene's generated vertical chain: its surface gap (a/18.75 at every a/dp)
   const auto& vertical = base.particles.centers;
@@ -120,8 +121,7 @@ Reference solve_reference(bool quick) {
   options.stokes.refinements = ref.refinements = quick ? 1 : 2;
   std::cerr << "chain-loads: Stokes flow on the chain ...\n";
   ref.stokes = reference::solve_channel_chain(ref.channel, options);
-  const Scene magnetic = read_scene(
-      "cases/table1_chain8.prm",
+  const Scene magnetic = read_table1_scene(
       {"Particles/chain cylinders=0", "Particles/centers=" + centers_setting(ref.channel.centers)});
   FEMagneticSolver fe(magnetic);
   fe.set_report(false);
@@ -141,7 +141,7 @@ RunResult run_case(const LoadCase& c, const Reference& ref, double end_strain) {
                     "Particles/centers=" + centers_setting(ref.channel.centers),
                     "SPH/particles per radius=" + ResultsTable::number(c.a_over_dp),
                     "SPH/threads=1"});
-  const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
+  const Scene scene = read_table1_scene(overrides);
   RunOptions run_options;
   run_options.load_average_from = scene.end_time() * (1 - averaged_strain / end_strain);
   return simulate_case(scene, run_options);

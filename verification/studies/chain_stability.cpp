@@ -9,6 +9,7 @@
 #include "verification/case_runner.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
+#include "verification/table1_scene.h"
 
 #include <cmath>
 #include <iostream>
@@ -87,8 +88,7 @@ int run_chain_stability(const StudyOptions& options) {
       cases.size(),
       [&](std::size_t k, std::mutex& mutex) {
         const Case& c = cases[k];
-        const Scene scene = read_scene(
-            "cases/table1_chain8.prm",
+        const Scene scene = read_table1_scene(
             {"Magnetics/Mason number=" + ResultsTable::number(c.mason),
              "Particles/susceptibility=" + ResultsTable::number(c.chi),
              "Time/end strain=" + ResultsTable::number(strain), "Rheology/steady tolerance=1e-9",

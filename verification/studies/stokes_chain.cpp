@@ -48,10 +48,12 @@ struct SphRun {
 const std::vector<SphRun> sph_runs = {
     {6, 4.20047017, 240.3,
      "./magchain run cases/table1_chain8.prm --set \"Particles/fixed=true\" --set "
-     "\"Magnetics/Mason number=inf\" --set \"Time/end strain=2\" --set \"SPH/threads=1\""},
+     "\"Magnetics/Mason number=inf\" --set \"Time/end strain=2\" --set \"SPH/threads=1\" "
+     "--set \"SPH/viscous step=explicit\" --set \"SPH/transport shift time=step\""},
     {9, 4.212281334, 1416.9,
      "./magchain run cases/table1_chain8.prm --set \"Particles/fixed=true\" --set "
      "\"Magnetics/Mason number=inf\" --set \"Time/end strain=2\" --set \"SPH/threads=1\" "
+     "--set \"SPH/viscous step=explicit\" --set \"SPH/transport shift time=step\" "
      "--set \"SPH/particles per radius=9\""},
 };
 

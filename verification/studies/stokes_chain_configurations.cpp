@@ -148,7 +148,8 @@ const std::vector<MeasuredChain> measured = {
 // study. Command:
 //   ./magchain run cases/table1_chain8.prm --set "Particles/fixed=true" --set "Magnetics/Mason
 //   number=inf" --set "Time/end strain=2" --set "SPH/threads=1" --set "Particles/chain
-//   cylinders=0" --set "Particles/centers=<the 8 centres above>"
+//   cylinders=0" --set "Particles/centers=<the 8 centres above>" --set "SPH/viscous
+//   step=explicit" --set "SPH/transport shift time=step"
 //   [--set "Particles/angular velocity=-0.55 1/s"]
 struct HeldRun {
   const char* name;
@@ -165,7 +166,9 @@ const std::vector<HeldRun> held_runs = {
 // thread), not rerun by the study; rates = means over the last 0.5 of gdot t = 2 of
 // cylinders.csv [1/s at gdot0], bottom cylinder first. Command:
 //   ./magchain run cases/table1_chain8.prm --set "Particles/hold centers=true" --set
-//   "Magnetics/Mason number=inf" --set "Time/end strain=2" --set "SPH/threads=1"
+//   "Magnetics/Mason number=inf" --set "Time/end strain=2" --set "SPH/threads=1" --set
+//   "SPH/viscous step=explicit" --set "SPH/body coupling=partitioned" --set "SPH/transport
+//   shift time=step"
 struct TorqueFreeRun {
   const char* name;
   double sph_sigma_star;

@@ -13,6 +13,7 @@
 #include "verification/case_runner.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
+#include "verification/table1_scene.h"
 
 #include "src/input/input_error.h"
 
@@ -147,7 +148,7 @@ int run_table1(const StudyOptions& options) {
           overrides.push_back("SPH/body coupling=monolithic");
         if (c.explicit_transport_shift)
           overrides.push_back("SPH/transport shift time=explicit");
-        Scene scene = read_scene("cases/table1_chain8.prm", overrides);
+        Scene scene = read_table1_scene(overrides);
         RunOptions run_options;
         // One case at a time (workers = 1): the run's own header and progress lines (time,
         // steps/s, ETA) follow the runner's "started" line.
@@ -304,7 +305,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
             "Output/directory=build/verification/table1-sensitivity/" + run.label()};
         if (run.variant.parameter != "baseline")
           overrides.push_back(run.variant.parameter + "=" + run.variant.value);
-        const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
+        const Scene scene = read_table1_scene(overrides);
         RunOptions run_options;
         // One case at a time (workers = 1): the run's own header and progress lines (time,
         // steps/s, ETA) follow the runner's "started" line.

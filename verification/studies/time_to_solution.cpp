@@ -14,6 +14,7 @@
 #include "verification/case_runner.h"
 #include "verification/results_table.h"
 #include "verification/study.h"
+#include "verification/table1_scene.h"
 #include "verification/time_integrations.h"
 
 #include <algorithm>
@@ -156,7 +157,7 @@ int run_time_to_solution(const StudyOptions& options) {
         overrides.push_back("Output/directory=" + directory);
         if (options.quick)
           overrides.push_back("Time/end strain=" + ResultsTable::number(quick_strain(c)));
-        const Scene scene = read_scene("cases/table1_chain8.prm", overrides);
+        const Scene scene = read_table1_scene(overrides);
         RunOptions run_options;
         run_options.print = true;
         const std::optional<Checkpoint> checkpoint =
