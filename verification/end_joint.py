@@ -15,6 +15,9 @@ import math
 import sys
 
 KINDS = ["hydro", "magnetic", "contact", "film"]
+# The Table 1 channel: period L = 12.5 mm, radius a = 1.25 mm (cases/table1_chain8.prm).
+PERIOD = 0.0125
+RADIUS = 0.00125
 
 
 def windows(directory):
@@ -30,14 +33,13 @@ def windows(directory):
         if 1 not in c or 2 not in c:
             continue
         a, b = c[1], c[2]
-        radius = RADIUS
         dx = float(b["x"]) - float(a["x"])
         dx -= PERIOD * round(dx / PERIOD)
         dy = float(b["y"]) - float(a["y"])
         distance = math.hypot(dx, dy)
         nx, ny = dx / distance, dy / distance
         values = [-(float(a["Fx_" + k]) * nx + float(a["Fy_" + k]) * ny) * 1e3 for k in KINDS]
-        values += [(distance - 2 * radius) / radius, math.degrees(math.atan2(dx, dy))]
+        values += [(distance - 2 * RADIUS) / RADIUS, math.degrees(math.atan2(dx, dy))]
         window = math.floor(float(a["strain"]) * 2) / 2
         entry = sums.setdefault(window, [0] + [0.0] * len(values))
         entry[0] += 1
@@ -45,10 +47,6 @@ def windows(directory):
             entry[k + 1] += v
     return sums
 
-
-# The Table 1 channel: period L = 12.5 mm, radius a = 1.25 mm (cases/table1_chain8.prm).
-PERIOD = 0.0125
-RADIUS = 0.00125
 
 if __name__ == "__main__":
     if len(sys.argv) < 2:
