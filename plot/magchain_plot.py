@@ -30,6 +30,9 @@
   ./magchain plot time-to-solution [verification/results/time-to-solution.csv] [-o FILE.png]
         wall seconds per unit strain against a/dp per time integration (quick rows), and
         |sigma* error| against them (rows run to the steady state)
+  ./magchain plot free-chain [verification/results/stokes-free-chain.csv] [-o FILE.png]
+        the steady free chain in Stokes flow against Mn: sigma* with Kang et al. and the
+        SPH Table 1 rows; the end joint's pull over hold, the chain's and end pair's tilt
   ./magchain plot fields FIELDS_DIR [--output FILE.png]
         FE field lines over |H|/H0 and the SPH-FE difference |dH|/H0, from the
         fields_grid.csv that `magchain fields` writes
@@ -721,6 +724,59 @@ def plot_time_to_solution(args):
     save(fig, args.output or "time-to-solution.png")
 
 
+FREE_CHAIN_COLUMNS = ["mason", "converged", "sigma_star", "pull_over_hold", "tilt_deg",
+                      "end_pair_deg", "quick"]
+
+
+def plot_free_chain(args):
+    path = args.inputs[0] if args.inputs else "verification/results/stokes-free-chain.csv"
+    rows = read_table(path, FREE_CHAIN_COLUMNS, "./magchain verify stokes-free-chain")
+    quick = "0" if any(r["quick"] == "0" for r in rows) else "1"
+    rows = sorted((r for r in rows if r["quick"] == quick), key=lambda r: number(r["mason"]))
+    done = [r for r in rows if r["converged"] == "yes"]
+    failed = [r for r in rows if r["converged"] != "yes"]
+    mn = [number(r["mason"]) for r in done]
+    fig, (stress, joint) = plt.subplots(1, 2, figsize=(11, 4.2))
+    stress.plot(mn, [number(r["sigma_star"]) for r in done], "o-", color="C0", ms=4,
+                label="steady free chain in Stokes flow")
+    stress.plot([0.016, 0.16], [3.921, 2.704], "k*", ms=11, label="Kang et al. (2012)")
+    table1 = "verification/results/table1.csv"
+    if os.path.exists(table1):
+        sph = [(number(r["mason"]), number(r["sigma_star"])) for r in read_csv(table1)
+               if r.get("magnetics") == "fe" and r.get("steady_reached") == "1"]
+        stress.plot([p[0] for p in sph], [p[1] for p in sph], "_", color="C3", ms=14, mew=1.5,
+                    label="SPH runs of verify table1 (FE magnetics, every a/dp)")
+    for r in failed:
+        stress.axvline(number(r["mason"]), color="0.6", ls=":", lw=1)
+    if failed:
+        stress.plot([], [], ":", color="0.6", label="no steady chain found")
+    stress.set_xscale("log")
+    stress.set_xlabel("Mason number Mn [-]")
+    stress.set_ylabel(r"$\sigma^* = \sigma_{xy}/(\eta_0\dot\gamma_0)$ [-]")
+    stress.set_title("Wall stress of the steady chain", fontsize=10)
+    stress.grid(alpha=0.3)
+    stress.legend(fontsize=7)
+    joint.plot(mn, [number(r["pull_over_hold"]) for r in done], "o-", color="C1", ms=4,
+               label="end cylinder: Stokes pull / magnetic hold")
+    joint.axhline(1.0, color="0.5", lw=1, ls=":")
+    joint.set_xscale("log")
+    joint.set_ylim(0, 1.1)
+    joint.set_xlabel("Mason number Mn [-]")
+    joint.set_ylabel("pull / hold along the end pair's axis [-]")
+    angle = joint.twinx()
+    angle.plot(mn, [number(r["tilt_deg"]) for r in done], "s--", color="C2", ms=3,
+               label="chain tilt")
+    angle.plot(mn, [number(r["end_pair_deg"]) for r in done], "^--", color="C4", ms=3,
+               label="end pair's axis")
+    angle.set_ylabel("angle from the field [deg]")
+    handles = joint.get_legend_handles_labels()
+    more = angle.get_legend_handles_labels()
+    joint.legend(handles[0] + more[0], handles[1] + more[1], fontsize=7, loc="upper left")
+    joint.set_title("The end joint", fontsize=10)
+    joint.grid(alpha=0.3)
+    save(fig, args.output or "stokes-free-chain.png")
+
+
 def plot_newtonian(args):
     path = args.inputs[0] if args.inputs else "verification/results/newtonian.csv"
     needed = ["re", "H_over_dp", "viscous_step", "G_rel_error", "psi_error_deg"]
@@ -841,7 +897,7 @@ def main(argv):
     parser.add_argument("kind", choices=["lissajous", "history", "chain", "modulus", "moduli",
                                          "phases", "forces", "error-chi", "speed-error",
                                          "geometry", "table1", "newtonian", "fields",
-                                         "sweep-forces", "time-to-solution"])
+                                         "sweep-forces", "time-to-solution", "free-chain"])
     parser.add_argument("inputs", nargs="*", help="run directories or a CSV table")
     parser.add_argument("--output", "-o", help="PNG file to write (default KIND.png)")
     parser.add_argument("--x", default="mason", help="x column for modulus, moduli, sweep-forces")
@@ -854,7 +910,7 @@ def main(argv):
     parser.add_argument("--full-only", action="store_true", help="forces: skip quick rows")
     args = parser.parse_args(argv)
     if args.kind not in ("forces", "error-chi", "speed-error", "table1",
-                         "newtonian", "time-to-solution") and not args.inputs:
+                         "newtonian", "time-to-solution", "free-chain") and not args.inputs:
         parser.error(f"{args.kind} needs at least one input")
     if args.kind in ("modulus", "moduli", "phases"):
         if not os.path.exists(args.inputs[0]):
@@ -869,7 +925,8 @@ def main(argv):
      "speed-error": plot_speed_error, "geometry": plot_geometry, "table1": plot_table1,
      "newtonian": plot_newtonian, "fields": plot_fields,
      "sweep-forces": plot_sweep_forces,
-     "time-to-solution": plot_time_to_solution}[args.kind](args)
+     "time-to-solution": plot_time_to_solution,
+     "free-chain": plot_free_chain}[args.kind](args)
 
 
 if __name__ == "__main__":

@@ -6,6 +6,8 @@
 
 #include "src/input/scene.h"
 
+#include <array>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,15 @@ inline Scene read_table1_scene(const std::vector<std::string>& overrides) {
   std::vector<std::string> settings = table1_study_baseline();
   settings.insert(settings.end(), overrides.begin(), overrides.end());
   return read_scene(table1_scene_file, settings);
+}
+
+/// The `Particles/centers` setting that places cylinders at `centers` [m].
+inline std::string centers_setting(const std::vector<std::array<double, 2>>& centers) {
+  std::ostringstream s;
+  s.precision(12);
+  for (std::size_t k = 0; k < centers.size(); ++k)
+    s << (k ? "; " : "") << centers[k][0] << "," << centers[k][1];
+  return s.str();
 }
 
 } // namespace magchain::verification

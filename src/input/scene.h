@@ -188,6 +188,8 @@ struct Scene {
   double cylinder_density() const {
     return particles.density > 0 ? particles.density : fluid.density;
   }
+  /// zeta of the contact model [m].
+  double contact_range() const { return contact.range_in_spacings * particle_spacing(); }
   /// F_c of the contact model [N/m]: strength x the largest physical force scale,
   /// eta0 gdot0 a (viscous) or mu0 bhat^2 H0^2 a = eta0 gdot0 a / Mn (magnetic).
   double contact_force_scale() const;

@@ -60,7 +60,7 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
       cylinders.back().omega = scene.particles.angular_velocity;
   }
   flow.cylinders = sph::RigidCylinderDynamics(std::move(cylinders), scene.domain.length);
-  flow.contact.range = scene.contact.range_in_spacings * flow.spacing;
+  flow.contact.range = scene.contact_range();
   flow.contact.force_scale = scene.contact_force_scale();
   flow.contact.walls = scene.contact.walls;
   if (scene.particles.count() > 0 && !scene.particles.fixed) {

@@ -136,6 +136,18 @@ std::vector<std::array<double, 2>> vertical_chain_centers(unsigned int n, double
   return centers;
 }
 
+double chain_tilt_deg(const std::vector<std::array<double, 2>>& centers) {
+  double sy = 0, sx = 0, syy = 0, sxy = 0;
+  for (const auto& p : centers) {
+    sx += p[0];
+    sy += p[1];
+    syy += p[1] * p[1];
+    sxy += p[0] * p[1];
+  }
+  const double n = centers.size();
+  return std::atan((n * sxy - sx * sy) / (n * syy - sy * sy)) * 180 / M_PI;
+}
+
 StokesChainResult solve_channel_chain(const ChainChannel& channel,
                                       const StokesChainOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -45,6 +45,10 @@ std::vector<std::array<double, 2>> vertical_chain_centers(unsigned int n, double
                                                           double length, double height,
                                                           double tilt = 0);
 
+/// Tilt [deg] of the least-squares line x = x0 + m y through `centers` from the vertical
+/// (positive towards +x): atan(m).
+double chain_tilt_deg(const std::vector<std::array<double, 2>>& centers);
+
 struct StokesChainOptions {
   StokesOptions stokes;            // degree k, global refinements of the coarse mesh, mapping
   double cylinder_mesh_size = 0.4; // coarse mesh: cell size on the circles [a]

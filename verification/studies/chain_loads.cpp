@@ -68,14 +68,6 @@ std::vector<LoadCase> load_cases(bool quick) {
   return cases;
 }
 
-std::string centers_setting(const std::vector<std::array<double, 2>>& centers) {
-  std::ostringstream s;
-  s.precision(12);
-  for (std::size_t k = 0; k < centers.size(); ++k)
-    s << (k ? "; " : "") << centers[k][0] << "," << centers[k][1];
-  return s.str();
-}
-
 // The chain's configuration and its Stokes flows, fixed and torque-free.
 struct Reference {
   reference::ChainChannel channel;

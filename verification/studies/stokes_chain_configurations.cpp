@@ -180,19 +180,6 @@ const std::vector<TorqueFreeRun> torque_free_runs = {
      {-0.48683, 0.05007, 0.03489, 0.01140, 0.01140, 0.03489, 0.05007, -0.48683}},
 };
 
-double chain_tilt_deg(const std::vector<std::array<double, 2>>& c) {
-  // least-squares line x = x0 + m y through the centres; tilt = atan(m)
-  double sy = 0, sx = 0, syy = 0, sxy = 0;
-  for (const auto& p : c) {
-    sx += p[0];
-    sy += p[1];
-    syy += p[1] * p[1];
-    sxy += p[0] * p[1];
-  }
-  const double n = c.size();
-  return std::atan((n * sxy - sx * sy) / (n * syy - sy * sy)) * 180 / M_PI;
-}
-
 std::string rates_list(const std::vector<double>& rates) {
   std::ostringstream s; // Omega_i / (-gdot/2), gdot = 1
   for (std::size_t i = 0; i < rates.size(); ++i)
@@ -251,7 +238,7 @@ int run_stokes_chain_configurations(const StudyOptions& options) {
     channel.prescribed_rotation_rates = sph_rates;
     const auto r = reference::solve_channel_chain(channel, solver_options);
     const bool with_sph = !sph_rates.empty();
-    table.add_row({name, ResultsTable::number(chain_tilt_deg(centers), 4), std::to_string(r.dofs),
+    table.add_row({name, ResultsTable::number(reference::chain_tilt_deg(centers), 4), std::to_string(r.dofs),
                    ResultsTable::number(r.fixed.sigma_star.volume, 7),
                    ResultsTable::number(r.torque_free.sigma_star.volume, 7),
                    with_sph ? ResultsTable::number(r.prescribed.sigma_star.volume, 7) : "nan",
