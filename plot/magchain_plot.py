@@ -724,8 +724,8 @@ def plot_time_to_solution(args):
     save(fig, args.output or "time-to-solution.png")
 
 
-FREE_CHAIN_COLUMNS = ["mason", "converged", "sigma_star", "pull_over_hold", "tilt_deg",
-                      "end_pair_deg", "quick"]
+FREE_CHAIN_COLUMNS = ["contact_range_over_a", "mason", "converged", "sigma_star",
+                      "pull_over_hold", "tilt_deg", "end_pair_deg", "quick"]
 
 
 def plot_free_chain(args):
@@ -733,45 +733,49 @@ def plot_free_chain(args):
     rows = read_table(path, FREE_CHAIN_COLUMNS, "./magchain verify stokes-free-chain")
     quick = "0" if any(r["quick"] == "0" for r in rows) else "1"
     rows = sorted((r for r in rows if r["quick"] == quick), key=lambda r: number(r["mason"]))
-    done = [r for r in rows if r["converged"] == "yes"]
-    failed = [r for r in rows if r["converged"] != "yes"]
-    mn = [number(r["mason"]) for r in done]
+    ranges = list(dict.fromkeys(r["contact_range_over_a"] for r in rows))
     fig, (stress, joint) = plt.subplots(1, 2, figsize=(11, 4.2))
-    stress.plot(mn, [number(r["sigma_star"]) for r in done], "o-", color="C0", ms=4,
-                label="steady free chain in Stokes flow")
+    angle = joint.twinx()
+    for i, contact in enumerate(ranges):
+        done = [r for r in rows if r["contact_range_over_a"] == contact and r["converged"] == "yes"]
+        mn = [number(r["mason"]) for r in done]
+        name = f"contact range {number(contact):.4g} a"
+        stress.plot(mn, [number(r["sigma_star"]) for r in done], "o-", color=f"C{i}", ms=4,
+                    label="steady chain in Stokes flow, " + name)
+        joint.plot(mn, [number(r["pull_over_hold"]) for r in done], "o-", color=f"C{i}", ms=4,
+                   label="pull / hold, " + name)
+        if i == 0:
+            angle.plot(mn, [number(r["tilt_deg"]) for r in done], "s--", color="0.4", ms=3,
+                       label="chain tilt, " + name)
+            angle.plot(mn, [number(r["end_pair_deg"]) for r in done], "^:", color="0.4", ms=3,
+                       label="end pair's axis, " + name)
+        failed = [number(r["mason"]) for r in rows
+                  if r["contact_range_over_a"] == contact and r["converged"] != "yes"]
+        if failed:
+            stress.axvline(min(failed), color=f"C{i}", ls=":", lw=1)
     stress.plot([0.016, 0.16], [3.921, 2.704], "k*", ms=11, label="Kang et al. (2012)")
     table1 = "verification/results/table1.csv"
     if os.path.exists(table1):
         sph = [(number(r["mason"]), number(r["sigma_star"])) for r in read_csv(table1)
                if r.get("magnetics") == "fe" and r.get("steady_reached") == "1"]
         stress.plot([p[0] for p in sph], [p[1] for p in sph], "_", color="C3", ms=14, mew=1.5,
-                    label="SPH runs of verify table1 (FE magnetics, every a/dp)")
-    for r in failed:
-        stress.axvline(number(r["mason"]), color="0.6", ls=":", lw=1)
-    if failed:
-        stress.plot([], [], ":", color="0.6", label="no steady chain found")
+                    label="SPH runs of verify table1 (FE magnetics)")
+    stress.plot([], [], ":", color="0.5", label="first Mn without a steady chain")
     stress.set_xscale("log")
     stress.set_xlabel("Mason number Mn [-]")
     stress.set_ylabel(r"$\sigma^* = \sigma_{xy}/(\eta_0\dot\gamma_0)$ [-]")
     stress.set_title("Wall stress of the steady chain", fontsize=10)
     stress.grid(alpha=0.3)
     stress.legend(fontsize=7)
-    joint.plot(mn, [number(r["pull_over_hold"]) for r in done], "o-", color="C1", ms=4,
-               label="end cylinder: Stokes pull / magnetic hold")
     joint.axhline(1.0, color="0.5", lw=1, ls=":")
     joint.set_xscale("log")
     joint.set_ylim(0, 1.1)
     joint.set_xlabel("Mason number Mn [-]")
-    joint.set_ylabel("pull / hold along the end pair's axis [-]")
-    angle = joint.twinx()
-    angle.plot(mn, [number(r["tilt_deg"]) for r in done], "s--", color="C2", ms=3,
-               label="chain tilt")
-    angle.plot(mn, [number(r["end_pair_deg"]) for r in done], "^--", color="C4", ms=3,
-               label="end pair's axis")
+    joint.set_ylabel("end cylinder: Stokes pull / magnetic hold [-]")
     angle.set_ylabel("angle from the field [deg]")
-    handles = joint.get_legend_handles_labels()
-    more = angle.get_legend_handles_labels()
-    joint.legend(handles[0] + more[0], handles[1] + more[1], fontsize=7, loc="upper left")
+    handles, labels = joint.get_legend_handles_labels()
+    more, more_labels = angle.get_legend_handles_labels()
+    joint.legend(handles + more, labels + more_labels, fontsize=7, loc="upper left")
     joint.set_title("The end joint", fontsize=10)
     joint.grid(alpha=0.3)
     save(fig, args.output or "stokes-free-chain.png")

@@ -1,6 +1,6 @@
 #!/bin/sh
 # ctest plot.docs: the plot kinds of the documentation figures (geometry, table1, newtonian,
-# time-to-solution, fields) draw a PNG from tiny inputs; bad input is one line, exit 2. The geometry figure's
+# time-to-solution, free-chain, fields) draw a PNG from tiny inputs; bad input is one line, exit 2. The geometry figure's
 # cylinder centres (read from the .prm in Python) equal those of the C++ scene, printed by
 # `magchain forces`. Exit 77 (skipped) without Debian's matplotlib.
 script="$1"
@@ -96,6 +96,18 @@ projection-two-level,18.75,66588,0.0022,577,400,,,0.1,3.8,2187,1500,0.3,stopped:
 CSV
 "$python" "$script" time-to-solution "$dir/time.csv" -o "$dir/time.png" || fail "time-to-solution exit $?"
 png_ok "$dir/time.png"
+
+# free-chain: two contact ranges, a failed row each
+cat > "$dir/free.csv" <<'CSV'
+contact_range_over_a,mason,converged,sigma_star,pull_over_hold,tilt_deg,end_pair_deg,quick
+0.05333,0.016,yes,4.032,0.011,4.1,4.9,0
+0.05333,0.14,yes,2.857,0.78,30.2,34.6,0
+0.05333,0.16,no,,1.03,33.0,37.5,0
+0.02667,0.016,yes,4.0,0.01,4.0,4.8,0
+0.02667,0.2,no,,1.02,38.0,42.0,0
+CSV
+"$python" "$script" free-chain "$dir/free.csv" -o "$dir/free.png" || fail "free-chain exit $?"
+png_ok "$dir/free.png"
 
 # fields: a 6 x 6 grid with one cylinder region
 mkdir "$dir/fields"

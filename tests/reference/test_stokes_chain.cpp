@@ -159,3 +159,12 @@ TEST(StokesChain, PrescribedRatesReproduceTheTorqueFreeAndFixedFlows) {
   const auto still = solve_channel_chain(channel, coarse(2, 0));
   EXPECT_NEAR(still.prescribed.sigma_star.volume, free.fixed.sigma_star.volume, 1e-10);
 }
+
+// The tilt of the least-squares line through a straight chain is the tilt it was built
+// with, from the vertical and positive towards +x, for either sign.
+TEST(StokesChain, ChainTiltOfAStraightChainIsItsBuildTilt) {
+  for (const double tilt_deg : {-20.0, 0.0, 5.0, 33.0}) {
+    const auto centers = vertical_chain_centers(8, a, a / 18.75, L, H, tilt_deg * M_PI / 180);
+    EXPECT_NEAR(chain_tilt_deg(centers), tilt_deg, 1e-10) << tilt_deg;
+  }
+}

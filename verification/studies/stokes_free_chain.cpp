@@ -11,10 +11,11 @@
 // repulsion (sph/contact_force.h). Both the shear flow and the vertical field are invariant
 // under the point reflection r -> -r about the channel centre, so the chain is too: cylinder
 // N + 1 - i sits at (L, H) - x_i, and (1) is solved for the lower half, 2 N / 2 unknowns,
-// by Newton's method (a Jacobian by differences, Broyden's updates). The solution is continued in
-// the Mason number from the stiff, nearly vertical chain at Mn = 0.016 upwards; beyond the last Mn
-// that converges the end cylinders' magnetic hold falls short of the Stokes pull and no steady
-// chain of N = 8 exists. sigma*: the torque-free Stokes wall stress of the solution.
+// by Newton's method (a Jacobian by differences, Broyden's updates). The solution is
+// continued in the Mason number from the stiff, nearly vertical chain at Mn = 0.016 upwards;
+// beyond the last Mn that converges the end cylinders' magnetic hold falls short of the
+// Stokes pull, and the branch of steady chains of N = 8 ends (a fold). sigma*: the torque-free
+// Stokes wall stress of the solution.
 #include "sph/contact_force.h"
 #include "src/input/scene.h"
 #include "src/magnetics/fe_magnetic_solver.h"
@@ -181,11 +182,11 @@ struct NewtonResult {
   double residual = 0; // largest |F| of (1) over the force unit
 };
 
-// Newton's method on (1) from the lower half's centres u: the Jacobian by differences
-// (the Stokes part on the coarse mesh), then Broyden's rank-one updates (one solve per
-// step) while each step halves the residual, the differences again where it does not. Each step is
-// limited to `max_step` per coordinate and halved until the residual's 2-norm falls and the chain
-// stays intact.
+// Newton's method on (1) from the lower half's centres u. The Jacobian comes from
+// differences (the Stokes part on the coarse mesh), then from Broyden's rank-one updates
+// (one solve per step) while each step halves the residual; where one does not, from
+// differences again. Each step is limited to `max_step` per coordinate and halved until the
+// residual's 2-norm falls and the chain stays intact.
 NewtonResult solve_free_chain(FreeChainProblem& problem, Eigen::VectorXd u, double force_unit,
                               double tolerance, unsigned int max_iterations) {
   const double a = problem.radius();
@@ -321,7 +322,8 @@ std::vector<std::string> free_chain_row(double mason, const NewtonResult& n, uns
   }
   const double kang = mason == 0.16 ? kang_mn016 : (mason == 0.016 ? kang_mn0016 : NAN);
   using N = ResultsTable;
-  return {N::number(mason),
+  return {N::number(scene.contact_range() / a, 4),
+          N::number(mason),
           n.converged ? "yes" : "no",
           std::to_string(n.iterations),
           std::to_string(solves),
@@ -338,6 +340,7 @@ std::vector<std::string> free_chain_row(double mason, const NewtonResult& n, uns
           n.converged ? N::number(b.sigma_star, 6) : "",
           std::isnan(kang) ? "" : N::number(kang, 4),
           std::isnan(kang) || !n.converged ? "" : N::number(100 * (b.sigma_star / kang - 1), 3),
+          N::number(torque / (a * force), 3),
           std::to_string(b.dofs),
           N::number(wall_time_s, 4),
           quick ? "1" : "0"};
@@ -426,6 +429,7 @@ int run_stokes_free_chain(const StudyOptions& options) {
                                            "sigma_star",
                                            "kang_sigma_star",
                                            "error_percent",
+                                           "magnetic_torque",
                                            "dofs",
                                            "wall_time_s",
                                            "quick"});

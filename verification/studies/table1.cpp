@@ -14,6 +14,7 @@
 #include "verification/results_table.h"
 #include "verification/study.h"
 #include "verification/table1_scene.h"
+#include "verification/time_integrations.h"
 
 #include "src/input/input_error.h"
 
@@ -36,10 +37,15 @@ struct Table1Case {
   bool crank_nicolson_monolithic = false;
   // and SPH/transport shift time = explicit (suffix _explicit_shift)
   bool explicit_transport_shift = false;
+  // a time integration of verification/time_integrations.h instead (suffix _NAME): its
+  // settings replace the flags above
+  std::string integration;
   std::string label() const {
     std::ostringstream s;
-    s << magnetics << "_mn" << mason << "_a" << a_over_dp
-      << (crank_nicolson_monolithic ? "_cn_monolithic" : (implicit_viscosity ? "_implicit" : ""))
+    s << magnetics << "_mn" << mason << "_a" << a_over_dp;
+    if (!integration.empty())
+      return s.str() + "_" + integration;
+    s << (crank_nicolson_monolithic ? "_cn_monolithic" : (implicit_viscosity ? "_implicit" : ""))
       << (implicit_contact ? "_contact" : "")
       << (explicit_transport_shift ? "_explicit_shift" : "");
     return s.str();
@@ -50,6 +56,8 @@ struct Table1Case {
   }
   // the table's viscous_step column
   std::string viscous_step_label() const {
+    if (!integration.empty())
+      return integration;
     return viscous_step() +
            (crank_nicolson_monolithic
                 ? (explicit_transport_shift ? " (monolithic + explicit shift)" : " (monolithic)")
@@ -77,6 +85,9 @@ int run_table1(const StudyOptions& options) {
           cases.push_back({solver, mason, r, true});
           cases.push_back({solver, mason, r, true, false, true});
           cases.push_back({solver, mason, r, true, false, true, true});
+          // the projection step with the two-level solves (verify time-to-solution)
+          if (!options.quick)
+            cases.push_back({solver, mason, r, false, false, false, false, "projection-two-level"});
         }
         if (std::string(solver) == "fe" || r <= 12.5)
           cases.push_back({solver, mason, r, false});
@@ -121,7 +132,8 @@ int run_table1(const StudyOptions& options) {
       "the run's dt (SPH/transport shift time = explicit). "
       "contact_step: explicit, dt <= 0.2 sqrt(m/2k); implicit, the contact "
       "force linearised in the body update (Contact/implicit, sph/contact_force.h), no contact "
-      "limit. Runs one after the other on 2 threads. The full "
+      "limit. projection-two-level: the incompressible step of verify time-to-solution "
+      "(verification/time_integrations.h). Runs one after the other on 2 threads. The full "
       "study's rows start at a/dp = 9 (the a/dp = 6 run is the quick row); a stopped run "
       "continues from its checkpoint when the study is rerun, and its wall time counts all "
       "its parts. Reference: Kang et al. (2012), Stokes-flow DNS.";
@@ -148,6 +160,9 @@ int run_table1(const StudyOptions& options) {
           overrides.push_back("SPH/body coupling=monolithic");
         if (c.explicit_transport_shift)
           overrides.push_back("SPH/transport shift time=explicit");
+        if (!c.integration.empty())
+          for (const auto& setting : time_integration(c.integration).overrides)
+            overrides.push_back(setting);
         Scene scene = read_table1_scene(overrides);
         RunOptions run_options;
         // One case at a time (workers = 1): the run's own header and progress lines (time,
@@ -170,7 +185,7 @@ int run_table1(const StudyOptions& options) {
         const double strain = result.steps * result.time_step * scene.flow.shear_rate_amplitude;
         rows[k] = {c.magnetics,
                    c.viscous_step_label(),
-                   c.implicit_contact ? "implicit" : "explicit",
+                   scene.contact.implicit ? "implicit" : "explicit",
                    ResultsTable::number(c.mason),
                    ResultsTable::number(c.a_over_dp),
                    result.completed ? ResultsTable::number(sigma, 5) : "nan",
