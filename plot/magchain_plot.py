@@ -630,6 +630,18 @@ TABLE1_COLUMNS = ["magnetics", "viscous_step", "contact_step", "mason", "a_over_
                   "sigma_star", "reference", "steady_reached"]
 
 
+def free_chain_sigma_star(mason, path="verification/results/stokes-free-chain.csv"):
+    """sigma* of the steady Stokes chain at the scene's contact range (a/18.75), or None."""
+    if not os.path.exists(path):
+        return None
+    for r in read_csv(path):
+        if (r.get("quick") == "0" and r.get("converged") == "yes"
+                and abs(number(r["contact_range_over_a"]) - 1 / 18.75) < 1e-3
+                and abs(number(r["mason"]) - mason) < 1e-9):
+            return number(r["sigma_star"])
+    return None
+
+
 def plot_table1(args):
     path = args.inputs[0] if args.inputs else "verification/results/table1.csv"
     rows = read_table(path, TABLE1_COLUMNS, "./magchain verify table1 --quick")
@@ -641,10 +653,15 @@ def plot_table1(args):
     colours = {v: f"C{i % 10}" for i, v in enumerate(sorted({v[1:] for v in variants}))}
     for row, solver in zip(axes, solvers):
         for ax, mason in zip(row, masons):
-            members = [r for r in rows if number(r["mason"]) == mason and r["magnetics"] == solver]
+            members = [r for r in rows if number(r["mason"]) == mason and r["magnetics"] == solver
+                       and math.isfinite(number(r["sigma_star"]))]
             ref = next(number(r["reference"]) for r in rows if number(r["mason"]) == mason)
             ax.axhspan(0.99 * ref, 1.01 * ref, color="0.85", label=r"Kang et al. $\pm$1 %")
             ax.axhline(ref, color="k", lw=1, label="Kang et al. (2.704, 3.921)")
+            stokes = free_chain_sigma_star(mason)
+            if stokes is not None:
+                ax.axhline(stokes, color="0.3", lw=1, ls="--",
+                           label="steady chain in Stokes flow (verify stokes-free-chain)")
             for variant in variants:
                 if variant[0] != solver:
                     continue
