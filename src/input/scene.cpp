@@ -826,6 +826,14 @@ DimensionlessNumbers Scene::dimensionless() const {
   return numbers;
 }
 
+double Scene::reference_sigma_star() const {
+  const double mason = dimensionless().mason;
+  for (const auto& [reference_mason, reference] : rheology.reference_sigma_star)
+    if (std::abs(reference_mason - mason) <= 1e-9 * std::abs(reference_mason))
+      return reference;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 double Scene::end_time() const {
   if (time.end_time > 0)
     return time.end_time;

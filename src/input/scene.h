@@ -199,6 +199,9 @@ struct Scene {
   /// H0 [A/m] for the requested Mason number (eq. 8 solved for H0).
   double applied_field_for_mason(double mason) const;
   double end_time() const;
+  /// The published sigma* at the scene's Mason number (Rheology/reference sigma star), NaN
+  /// if the list has none for it.
+  double reference_sigma_star() const;
 };
 
 /// Declares every scene parameter with its default and documentation.

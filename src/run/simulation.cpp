@@ -28,18 +28,16 @@ int resume_simulation(const std::string& directory) {
 namespace {
 // The scene's published sigma* at its Mason number, if it has one, and the run's error.
 void print_reference_comparison(const Scene& scene, double sigma_star) {
-  const double mason = scene.dimensionless().mason;
-  for (const auto& [reference_mason, reference] : scene.rheology.reference_sigma_star)
-    if (std::abs(reference_mason - mason) <= 1e-9 * std::abs(reference_mason)) {
-      std::ostringstream line;
-      line << (scene.rheology.reference_source.empty() ? std::string("reference")
-                                                       : scene.rheology.reference_source)
-           << ": sigma* = " << reference << " at Mn = " << reference_mason << "; this run "
-           << std::fixed << std::setprecision(3) << std::showpos
-           << 100 * (sigma_star / reference - 1) << " %";
-      std::cerr << line.str() << "\n";
-      return;
-    }
+  const double reference = scene.reference_sigma_star();
+  if (std::isnan(reference))
+    return;
+  std::ostringstream line;
+  line << (scene.rheology.reference_source.empty() ? std::string("reference")
+                                                   : scene.rheology.reference_source)
+       << ": sigma* = " << reference << " at Mn = " << scene.dimensionless().mason << "; this run "
+       << std::fixed << std::setprecision(3) << std::showpos << 100 * (sigma_star / reference - 1)
+       << " %";
+  std::cerr << line.str() << "\n";
 }
 } // namespace
 

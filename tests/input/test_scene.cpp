@@ -181,6 +181,21 @@ TEST(Scene, ReferenceSigmaStarIsAListOfMasonNumbersAndValues) {
             std::string::npos);
 }
 
+// The reference a run compares with is the list's value at the scene's own Mason number
+// (which the scene turns into H0 and back), and none at a Mason number the list lacks.
+TEST(Scene, ReferenceSigmaStarIsTheValueAtTheScenesMasonNumber) {
+  auto reference_at = [](const std::string& mason) {
+    return read_scene_from_string("", {"Particles/chain cylinders=2",
+                                       "Rheology/reference sigma star=0.16: 2.704; 0.016: 3.921",
+                                       "Magnetics/Mason number=" + mason})
+        .reference_sigma_star();
+  };
+  EXPECT_DOUBLE_EQ(reference_at("0.016"), 3.921);
+  EXPECT_DOUBLE_EQ(reference_at("0.16"), 2.704);
+  EXPECT_TRUE(std::isnan(reference_at("0.14")));
+  EXPECT_TRUE(std::isnan(reference_at("inf")));
+}
+
 TEST(Scene, ANonNumberForATypedEntryIsAOneLineErrorNamingIt) {
   // --set names the section and the entry; a file names the entry and its line.
   const std::string set = error_of("", {"SPH/CFL number=fast"});

@@ -238,8 +238,8 @@ int run_stokes_chain_configurations(const StudyOptions& options) {
     channel.prescribed_rotation_rates = sph_rates;
     const auto r = reference::solve_channel_chain(channel, solver_options);
     const bool with_sph = !sph_rates.empty();
-    table.add_row({name, ResultsTable::number(reference::chain_tilt_deg(centers), 4), std::to_string(r.dofs),
-                   ResultsTable::number(r.fixed.sigma_star.volume, 7),
+    table.add_row({name, ResultsTable::number(reference::chain_tilt_deg(centers), 4),
+                   std::to_string(r.dofs), ResultsTable::number(r.fixed.sigma_star.volume, 7),
                    ResultsTable::number(r.torque_free.sigma_star.volume, 7),
                    with_sph ? ResultsTable::number(r.prescribed.sigma_star.volume, 7) : "nan",
                    with_sph ? ResultsTable::number(sph_sigma, 5) : "nan",

@@ -39,8 +39,6 @@ namespace {
 
 using Centers = std::vector<std::array<double, 2>>;
 
-constexpr double kang_mn016 = 2.704, kang_mn0016 = 3.921; // Kang et al. (2012), Table 1
-
 // The whole chain from the lower half's centres u (x_0, y_0, x_1, ... [m]): cylinder
 // N - 1 - k at (L, H) - x_k.
 Centers mirrored(const Eigen::VectorXd& u, double length, double height) {
@@ -128,7 +126,6 @@ public:
     contact_.force_scale = scene.contact_force_scale();
     contact_.walls = scene.contact.walls;
   }
-  const Scene& scene() const { return scene_; }
   double radius() const { return channel_.radius; }
   double contact_range() const { return contact_.range; }
 
@@ -320,7 +317,7 @@ std::vector<std::string> free_chain_row(double mason, const NewtonResult& n, uns
     torque = std::max(torque, std::abs(l.torque));
     force = std::max(force, std::hypot(l.force_x, l.force_y));
   }
-  const double kang = mason == 0.16 ? kang_mn016 : (mason == 0.016 ? kang_mn0016 : NAN);
+  const double kang = scene.reference_sigma_star(); // Kang et al.'s, at 0.016 and 0.16 only
   using N = ResultsTable;
   return {N::number(scene.contact_range() / a, 4),
           N::number(mason),

@@ -65,10 +65,6 @@ struct Table1Case {
   }
 };
 
-double kang_reference(double mason) {
-  return mason > 0.1 ? 2.704 : 3.921; // Kang, Hulsen & den Toonder (2012), via the paper
-}
-
 int run_table1(const StudyOptions& options) {
   // Cheapest first, so that a long full study that is stopped has its coarse rows (the
   // cost grows like (a/dp)^4: the time step is viscous, dt ~ dp^2).
@@ -174,7 +170,7 @@ int run_table1(const StudyOptions& options) {
         if (checkpoint)
           run_options.resume = &*checkpoint;
         const RunResult result = simulate(scene, run_options);
-        const double reference = kang_reference(c.mason);
+        const double reference = scene.reference_sigma_star();
         const double sigma = result.steady.sigma_star;
         std::lock_guard<std::mutex> lock(mutex);
         if (!result.completed) {
@@ -326,7 +322,7 @@ int run_table1_sensitivity(const StudyOptions& options) {
         // steps/s, ETA) follow the runner's "started" line.
         run_options.print = true;
         const RunResult result = simulate(scene, run_options);
-        const double reference = kang_reference(run.mason);
+        const double reference = scene.reference_sigma_star();
         const double sigma = result.steady.sigma_star;
         std::lock_guard<std::mutex> lock(mutex);
         if (!result.completed) {

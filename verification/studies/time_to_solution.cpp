@@ -31,8 +31,6 @@ struct TimeCase {
   std::string label() const { return integration.name + "_a" + ResultsTable::number(a_over_dp); }
 };
 
-constexpr double kang_sigma_star = 2.704; // Mn = 0.16 (Kang, Hulsen & den Toonder 2012)
-
 // --quick: the strain each run stops at (the explicit step's dt ~ dp^2 makes a/dp >= 12.5
 // cost minutes per 0.01 of strain).
 double quick_strain(const TimeCase& c) {
@@ -64,8 +62,9 @@ std::string as_cell(std::string text) {
   return text;
 }
 
+// reference: the scene's published sigma* (Kang et al.'s 2.704 at Mn = 0.16).
 std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, double strain,
-                                    double length, bool quick) {
+                                    double length, double reference, bool quick) {
   const bool steady = !quick && r.completed;
   const double sigma = r.steady.sigma_star;
   const double wall_per_strain = strain > 0 ? r.wall_time_s / strain : 0.0;
@@ -76,7 +75,7 @@ std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, doubl
           ResultsTable::number(strain > 0 ? r.steps / strain : 0.0, 5),
           ResultsTable::number(wall_per_strain, 4),
           steady ? ResultsTable::number(sigma, 5) : "",
-          steady ? ResultsTable::number(100 * (sigma / kang_sigma_star - 1), 3) : "",
+          steady ? ResultsTable::number(100 * (sigma / reference - 1), 3) : "",
           ResultsTable::number(r.wall_time_s > 0 ? r.magnetic_time_s / r.wall_time_s : 0.0, 3),
           ResultsTable::number(strain, 4),
           std::to_string(r.steps),
@@ -171,7 +170,8 @@ int run_time_to_solution(const StudyOptions& options) {
           ++failures;
           std::cerr << "time-to-solution: " << c.label() << " stopped: " << result.failure << "\n";
         }
-        rows[k] = result_row(c, result, strain, scene.domain.length, options.quick);
+        rows[k] = result_row(c, result, strain, scene.domain.length, scene.reference_sigma_star(),
+                             options.quick);
         std::cerr << "time-to-solution: " << c.label() << ": " << rows[k][5] << " wall s per strain"
                   << (options.quick ? "" : ", sigma* " + rows[k][6]) << "\n";
         write();
