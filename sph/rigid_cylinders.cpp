@@ -107,7 +107,8 @@ void RigidCylinderDynamics::advance(double dt, const std::vector<Load>& loads,
   if (loads.size() != cylinders_.size())
     throw std::invalid_argument("RigidCylinderDynamics::advance: one load per cylinder expected");
   displacements.resize(first + cylinders_.size());
-  const double kick = started_ ? dt : 0.5 * dt; // V^{1/2} = V^0 + dt/2 A^0
+  // V^{1/2} = V^0 + dt/2 A^0, then V^{n+1/2} = V^{n-1/2} + (dt_{n-1} + dt_n)/2 A^n
+  const double kick = started_ ? 0.5 * (last_dt_ + dt) : 0.5 * dt;
   if (implicit_load && !new_velocities_.empty())
     solve_implicit_kick(kick, loads, *implicit_load);
   for (std::size_t k = 0; k < cylinders_.size(); ++k) {

@@ -77,6 +77,12 @@ double WCSPHSolver::force_time_step() const {
   return 0.25 * std::sqrt(geometry_.smoothing_length / rates_.max_acceleration);
 }
 
+double WCSPHSolver::advection_time_step(double cfl) const {
+  if (!(rates_.max_speed > 0))
+    return std::numeric_limits<double>::infinity();
+  return cfl * geometry_.smoothing_length / rates_.max_speed;
+}
+
 void WCSPHSolver::sort_particles() {
   cells_.build(particles_.x, particles_.y, order_);
   particles_.permute(order_, scratch_);
@@ -173,7 +179,8 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
       projection_.add_old_pressure_gradient(p, motions, loads_);
   }
   if (implicit && rates_.finite) {
-    const double kick = first_step_ ? 0.5 * planned_dt_ : planned_dt_;
+    // v^{n+1/2} = v^{n-1/2} + (dt_{n-1} + dt_n)/2 a^n: the leapfrog's kick when dt varies
+    const double kick = first_step_ ? 0.5 * planned_dt_ : 0.5 * (last_dt_ + planned_dt_);
     implicit_viscosity_.set_two_level(fluid_.implicit_viscous_two_level);
     implicit_summary_ = implicit_viscosity_.apply(
         p, cells_, kernel, viscous, kick, fluid_.implicit_viscous_theta, motions, loads_,
@@ -227,7 +234,7 @@ StepProblem WCSPHSolver::advance(double dt, const std::vector<RigidDisplacement>
     throw std::logic_error("WCSPHSolver::advance: the implicit viscous step was solved for "
                            "another time step");
   std::size_t escaped = n;
-  const double kick = first_step_ ? 0.5 * dt : dt;
+  const double kick = first_step_ ? 0.5 * dt : 0.5 * (last_dt_ + dt); // as in evaluate_with
   const bool transport = fluid_.transport_pressure > 0;
   const double shift_time = fluid_.transport_shift_time > 0 ? fluid_.transport_shift_time : dt;
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold) reduction(min : escaped)

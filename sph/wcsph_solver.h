@@ -104,6 +104,9 @@ public:
   /// The force condition alone, dt <= 0.25 sqrt(h / |a|max) (infinite before any rates);
   /// with the projection |a| of the explicit terms only (body force, transport velocity).
   double force_time_step() const;
+  /// The advection CFL on the last rates' largest fluid speed, cfl h / |v|max (infinite at
+  /// rest): the projection's step limit.
+  double advection_time_step(double cfl) const;
   /// Integrator state besides the particles (checkpoints): first step still to come, last dt.
   bool first_step() const { return first_step_; }
   double last_time_step() const { return last_dt_; }

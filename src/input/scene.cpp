@@ -576,6 +576,11 @@ void declare_time(ParameterHandler& prm) {
                     "End time [s]; overrides periods/end strain if > 0");
   prm.declare_entry("max steps", std::to_string(defaults.max_steps), Integer(0),
                     "Stop after this many steps; 0 = no limit");
+  prm.declare_entry("divide steps", default_text(defaults.divide_steps), Bool(),
+                    "Divide a step into sub-steps where the last rates' force condition (or, "
+                    "with the projection, the advection CFL on the measured speed) asks for a "
+                    "shorter one; the output grid keeps the scene's dt (docs/method.md). false: "
+                    "one step each, and a run that needs shorter ones stops");
 }
 
 void parse_time(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
@@ -583,6 +588,7 @@ void parse_time(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {
   scene.time.end_strain = prm.get_double("end strain");
   scene.time.end_time = quantity(prm, "Time", "end time", Dimension::time);
   scene.time.max_steps = prm.get_integer("max steps");
+  scene.time.divide_steps = prm.get_bool("divide steps");
 }
 
 // ---- Rheology

@@ -129,10 +129,11 @@ struct SPHSettings {
 };
 
 struct TimeSettings {
-  double periods = 3.0;    // SAOS: simulated oscillation periods
-  double end_strain = 5.0; // steady: simulated strain gdot0 t
-  double end_time = 0.0;   // [s]; overrides periods / end strain when > 0
-  long max_steps = 0;      // 0 = unlimited
+  double periods = 3.0;     // SAOS: simulated oscillation periods
+  double end_strain = 5.0;  // steady: simulated strain gdot0 t
+  double end_time = 0.0;    // [s]; overrides periods / end strain when > 0
+  long max_steps = 0;       // 0 = unlimited
+  bool divide_steps = true; // sub-steps where the force or advection condition asks for them
 };
 
 struct RheologySettings {

@@ -160,6 +160,9 @@ template <typename Archive, typename C> void contents(Archive& a, C& c) {
     a.string("scene/override_" + std::to_string(k), c.overrides[k]);
   a.value("run/elapsed_wall_time_s", c.elapsed_wall_time_s);
   a.value("loop/step", c.loop.step);
+  a.value("loop/sub_steps", c.loop.sub_steps);
+  a.value("loop/step_division", c.loop.step_division);
+  a.value("loop/largest_step_division", c.loop.largest_step_division);
   auto& stress = c.loop.stress;
   a.vector("loop/stress/time", stress.time);
   a.vector("loop/stress/strain", stress.strain);

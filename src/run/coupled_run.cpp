@@ -218,7 +218,7 @@ RunResult CoupledRun::run() {
   long& n = loop_.step;
   for (; n < total_steps_; ++n) {
     const double t = n * dt_;
-    const sph::StepProblem problem = step(n, t);
+    const sph::StepProblem problem = grid_step(n, t);
     if (!problem.ok) {
       std::ostringstream message;
       message << "unstable at t = " << t << " s (step " << n << "): " << problem.message;
@@ -234,29 +234,89 @@ RunResult CoupledRun::run() {
   return std::move(result_);
 }
 
-// One step from t_n to t_{n+1}: its stages in order, stopping at the first problem.
-sph::StepProblem CoupledRun::step(long n, double t) {
+// The step of the output grid from t_n to t_n + dt_: one SPH step, or equal sub-steps where
+// the last rates ask for a shorter one (step_division). The grid (stress rows, snapshots,
+// SAOS phase, checkpoints) stays that of the scene's dt.
+sph::StepProblem CoupledRun::grid_step(long n, double t) {
+  // the sub-steps grow back by one division per grid step, not at once
+  long left = n == first_step_of_run_ ? loop_.step_division
+                                      : std::max(step_division(dt_), loop_.step_division - 1);
+  double sub = dt_ / left, done = 0;
+  for (bool grid_point = true; left > 0; grid_point = false) {
+    loop_.step_division = std::lround(dt_ / sub);
+    loop_.largest_step_division = std::max(loop_.largest_step_division, loop_.step_division);
+    if (loop_.step_division > max_step_division) {
+      std::ostringstream message;
+      message << "time step collapse: more than " << max_step_division
+              << " sub-steps of the scene's dt = " << dt_
+              << " s (force condition: dt <= " << flow_.solver->force_time_step()
+              << " s; advection at the fluid's largest speed: dt <= "
+              << flow_.solver->advection_time_step(scene_.sph.cfl_number) << " s)";
+      return {false, message.str()};
+    }
+    const double dt = left == 1 ? dt_ - done : sub;
+    if (const sph::StepProblem problem = step(n, t + done, dt, grid_point); !problem.ok)
+      return problem;
+    ++loop_.sub_steps;
+    done += dt;
+    if (--left > 0 && step_division(sub) > 1) { // the rest, re-divided by the new rates
+      left = step_division(dt_ - done);
+      sub = (dt_ - done) / left;
+    }
+  }
+  return {};
+}
+
+// Sub-steps for a span from the last rates. The force condition divides as soon as it fails,
+// into sub-steps within it: the check's factor 2 is the margin for the accelerations' growth
+// within one. The projection, whose dt is the advection CFL on a velocity scale, divides
+// where the measured fluid speed exceeds the scale 1.5 times (a squeeze flow in a closing
+// gap), into sub-steps at that CFL on the measured speed; the margin keeps the wall-adjacent
+// fluid, which moves at about the wall speed, from dividing every step.
+long CoupledRun::step_division(double span) const {
+  const sph::WCSPHSolver& solver = *flow_.solver;
+  long division = 1;
+  if (!scene_.time.divide_steps)
+    return division;
+  auto divide = [&](double target_step, double tolerance) {
+    if (tolerance * target_step < span)
+      division = std::max(division, static_cast<long>(std::ceil(span / target_step)));
+  };
+  divide(solver.force_time_step(), 1.0);
+  if (scene_.sph.projection)
+    divide(solver.advection_time_step(scene_.sph.cfl_number), 1.5);
+  return division;
+}
+
+// One SPH step from t to t + dt: its stages in order, stopping at the first problem. The
+// observers see the first step of each grid step.
+sph::StepProblem CoupledRun::step(long n, double t, double dt, bool grid_point) {
   flow_.wall_motions(t, motions_);
   flow_.cylinders.motions_at_step(motions_, ChannelFlow::first_cylinder_body);
+  flow_.solver->set_time_step(dt);
   const bool cylinders = cylinders_->count() > 0;
+  const bool first_of_run = grid_point && n == first_step_of_run_;
   sph::StepProblem problem;
-  if (cylinders)
+  if (cylinders) {
+    cylinders_->set_time_step(dt);
     problem = cylinders_->position_loads(t, motions_, magnetic_, timer_, loop_.smallest_gap);
+  }
   if (problem.ok)
-    problem = fluid_rates(n);
+    problem = fluid_rates(first_of_run, dt);
   if (problem.ok && cylinders)
-    problem = cylinders_->body_loads(n == first_step_of_run_, t, motions_);
+    problem = cylinders_->body_loads(first_of_run, grid_point, t, motions_);
   if (problem.ok)
-    problem = check_time_step();
+    problem = check_time_step(dt);
   if (!problem.ok)
     return problem;
-  observe(n, t);
-  return advance(t);
+  if (grid_point)
+    observe(n, t);
+  return advance(t, dt);
 }
 
 // The SPH rates at t_n; the variant (explicit, implicit viscous, Crank-Nicolson, projection)
 // is the solver's. Records the viscous number and the linear solves' iterations.
-sph::StepProblem CoupledRun::fluid_rates(long n) {
+sph::StepProblem CoupledRun::fluid_rates(bool first_of_run, double dt) {
   sph::StepProblem problem;
   {
     dealii::TimerOutput::Scope scope(timer_, "SPH fluid: rates");
@@ -264,8 +324,8 @@ sph::StepProblem CoupledRun::fluid_rates(long n) {
   }
   if (!problem.ok)
     return problem;
-  const double viscous_number = dt_ * flow_.solver->last_rates().max_viscous_rate;
-  if (n == first_step_of_run_)
+  const double viscous_number = dt * flow_.solver->last_rates().max_viscous_rate;
+  if (first_of_run)
     result_.viscous_number_initial = viscous_number;
   result_.viscous_number_max = std::max(result_.viscous_number_max, viscous_number);
   if (!scene_.sph.implicit_viscosity)
@@ -293,11 +353,11 @@ sph::StepProblem CoupledRun::fluid_rates(long n) {
   return problem; // (a failed pressure solve is the solver's StepProblem)
 }
 
-// The accelerations have grown until the constant step violates the force condition
-// dt <= 0.25 sqrt(h/|a|): the run is blowing up.
-sph::StepProblem CoupledRun::check_time_step() const {
+// The accelerations have grown within one step until it violates the force condition
+// dt <= 0.25 sqrt(h/|a|) by more than a factor 2: the run is blowing up.
+sph::StepProblem CoupledRun::check_time_step(double dt) const {
   const sph::WCSPHSolver& solver = *flow_.solver;
-  if (solver.force_time_step() >= 0.5 * dt_)
+  if (solver.force_time_step() >= 0.5 * dt)
     return {};
   const sph::ParticleArrays& p = solver.particles();
   std::size_t worst = 0;
@@ -309,7 +369,7 @@ sph::StepProblem CoupledRun::check_time_step() const {
     }
   std::ostringstream message;
   message << "time step collapse: the force condition needs dt <= " << solver.force_time_step()
-          << " s, the run uses " << dt_ << " s (max |a| = " << solver.last_rates().max_acceleration
+          << " s, the step is " << dt << " s (max |a| = " << solver.last_rates().max_acceleration
           << " m/s^2 at fluid particle " << p.id[worst] << ", x = " << p.x[worst]
           << " m, y = " << p.y[worst] << " m)";
   return {false, message.str()};
@@ -381,12 +441,12 @@ void CoupledRun::close_stress_bin(double t) {
   }
 }
 
-sph::StepProblem CoupledRun::advance(double t) {
+sph::StepProblem CoupledRun::advance(double t, double dt) {
   dealii::TimerOutput::Scope scope(timer_, "SPH fluid: advance");
-  flow_.wall_displacements(t, dt_, displacements_);
+  flow_.wall_displacements(t, dt, displacements_);
   if (cylinders_->count() > 0)
-    cylinders_->advance(dt_, displacements_);
-  return flow_.solver->advance(dt_, displacements_, motions_);
+    cylinders_->advance(dt, displacements_);
+  return flow_.solver->advance(dt, displacements_, motions_);
 }
 
 // Progress, the steady-state stop, the attached observers and the checkpoints. Returns false

@@ -2,12 +2,13 @@
 //
 //   setup()                      the field at the initial positions, the channel, outputs
 //   resume()                     the state of a checkpoint (one assignment of LoopState)
-//   for each step:
+//   for each step of the output grid (grid_step(): one SPH step, or sub-steps where the
+//   force condition asks for a shorter one):
 //     cylinders_.position_loads  contact, magnetic, film (the positions at t_n)
 //     fluid_rates()              the SPH rates (the time-integration variant is the solver's)
 //     cylinders_.body_loads      each cylinder's loads by origin
-//     check_time_step()          the force condition against the constant step
-//     observe()                  wall stress, chain, profiles, snapshots
+//     check_time_step()          the force condition against the step
+//     observe()                  wall stress, chain, profiles, snapshots (grid points only)
 //     advance()                  cylinders and fluid to t_{n+1}
 //     after_step()               progress, attached observers, checkpoints
 //   finish()                     the last snapshot, rheology and summary.json
@@ -50,12 +51,14 @@ private:
   void resume(const Checkpoint& checkpoint);
   void reserve_stress_rows();
 
-  sph::StepProblem step(long step, double t);
-  sph::StepProblem fluid_rates(long step);
-  sph::StepProblem check_time_step() const;
+  sph::StepProblem grid_step(long step, double t);
+  long step_division(double span) const;
+  sph::StepProblem step(long step, double t, double dt, bool grid_point);
+  sph::StepProblem fluid_rates(bool first_of_run, double dt);
+  sph::StepProblem check_time_step(double dt) const;
   void observe(long step, double t);
   void close_stress_bin(double t);
-  sph::StepProblem advance(double t);
+  sph::StepProblem advance(double t, double dt);
   bool after_step(long step, double t);
   void write_state(long next_step);
 
@@ -75,7 +78,10 @@ private:
   dealii::TimerOutput timer_;
   MagneticCoupling magnetic_;
   ChannelFlow flow_;
-  double dt_ = 0;
+  double dt_ = 0; // the scene's step: the output grid's spacing
+  // More sub-steps than this and the projection's step nears the acoustic one it replaces
+  // (docs/performance.md); a weakly compressible step that asks for them is blowing up.
+  static constexpr long max_step_division = 32;
   long total_steps_ = 0;
   std::string directory_;
   std::optional<CylinderCoupling> cylinders_;

@@ -162,11 +162,12 @@ CylinderCoupling::traction_angular_velocity(std::size_t k,
          (1.0 - theta) * implicit_bodies_.bodies[k].velocity[2];
 }
 
-sph::StepProblem CylinderCoupling::body_loads(bool first_step_of_run, double t,
+sph::StepProblem CylinderCoupling::body_loads(bool first_step_of_run, bool sample, double t,
                                               const std::vector<sph::RigidMotion>& motions) {
   const sph::WCSPHSolver& solver = *flow_.solver;
   const auto& cylinders = flow_.cylinders.cylinders();
-  const bool averaging = options_.load_average_from >= 0 && t >= options_.load_average_from;
+  const bool averaging =
+      sample && options_.load_average_from >= 0 && t >= options_.load_average_from;
   sph::StepProblem problem;
   for (std::size_t k = 0; k < count_; ++k) {
     const sph::BodyLoad& hydro = solver.body_loads()[first_body + k];

@@ -28,6 +28,9 @@ public:
                    double time_step, double average_end, RunResult& result);
 
   std::size_t count() const { return count_; }
+  /// The step the next position_loads() and body_loads() are for (the implicit contact's
+  /// dt K, the coupling numbers, the work).
+  void set_time_step(double dt) { dt_ = dt; }
 
   /// Loads at t_n that depend on the positions only: contact, magnetic (re-solved as the
   /// coupling decides), the film, the implicit contact; then the monolithic rows. A failed
@@ -38,7 +41,9 @@ public:
   /// After the fluid's rates: each cylinder's loads by origin, their sum for the update, the
   /// explicit coupling numbers and the energy budget; a cylinder that left the channel, a
   /// non-finite load or an overlap beyond a/2 is returned as the step's problem.
-  sph::StepProblem body_loads(bool first_step_of_run, double t,
+  /// `sample`: a step of the output grid, the steps the load averages are over (a divided
+  /// step samples its first sub-step).
+  sph::StepProblem body_loads(bool first_step_of_run, bool sample, double t,
                               const std::vector<sph::RigidMotion>& motions);
   /// Newton-Euler update over dt, the cylinders' boundary particles' displacements written
   /// into `displacements` (bodies from ChannelFlow::first_cylinder_body).
@@ -70,7 +75,7 @@ private:
   const RunOptions& options_;
   ChannelFlow& flow_;
   RunResult& result_;
-  const double dt_;
+  double dt_;
   const std::size_t count_;
   const bool implicit_contact_; // Contact/implicit: the contact in the body update's R
   const bool monolithic_;       // SPH/body coupling = monolithic

@@ -1,5 +1,5 @@
 // What the step loop carries from one step to the next, besides the solver's, the cylinders'
-// and the magnetic coupling's own state: the step counter, the wall-stress rows with their
+// and the magnetic coupling's own state: the step counters, the wall-stress rows with their
 // open bin, and the smallest gap seen. A checkpoint embeds it whole.
 #pragma once
 
@@ -21,7 +21,10 @@ struct StressBin {
 };
 
 struct LoopState {
-  long step = 0; // the next step to run
+  long step = 0;          // the next step of the output grid to run
+  long sub_steps = 0;     // SPH steps taken: the grid's steps and their sub-steps
+  long step_division = 1; // sub-steps of the last grid step (the force condition's)
+  long largest_step_division = 1;
   StressSeries stress;
   StressBin bin;
   double smallest_gap = INFINITY; // smallest surface gap seen (pairs and walls) [m]

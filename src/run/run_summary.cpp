@@ -57,6 +57,8 @@ void velocity_profile(const sph::ParticleArrays& p, const sph::LatticeInfo& latt
 
 void CoupledRun::finish(double t_final) {
   result_.steps = loop_.step;
+  result_.sub_steps = loop_.sub_steps;
+  result_.largest_step_division = loop_.largest_step_division;
   result_.completed = result_.failure.empty();
   cylinders_->finish_load_averages();
   if (progress_)
@@ -81,8 +83,9 @@ void CoupledRun::finish(double t_final) {
   result_.wall_time_s = elapsed_wall_time_s();
   json.set("wall_time_s", result_.wall_time_s);
   json.set("particle_steps_per_second",
-           result_.wall_time_s > 0 ? result_.particles * double(result_.steps) / result_.wall_time_s
-                                   : 0.0);
+           result_.wall_time_s > 0
+               ? result_.particles * double(result_.sub_steps) / result_.wall_time_s
+               : 0.0);
   if (!options_.write_files)
     return;
   json.write(directory_ + "/summary.json");
@@ -112,6 +115,8 @@ JsonObject CoupledRun::summary(double t_final, const std::vector<double>& sigma)
   if (scene_.flow.body_force != 0)
     summary.set("body_force", scene_.flow.body_force);
   summary.set("steps", result_.steps).set("simulated_time", t_final);
+  summary.set("sph_steps", result_.sub_steps)
+      .set("largest_step_division", result_.largest_step_division);
   summary.set("viscous_number_initial", result_.viscous_number_initial)
       .set("viscous_number_max", result_.viscous_number_max)
       .set("viscous_step", scene_.sph.viscous_step())

@@ -15,9 +15,11 @@
 namespace magchain {
 
 struct RunResult {
-  bool completed = false; // reached the end time (or the steady state)
-  std::string failure;    // why it stopped early (instability), empty otherwise
-  long steps = 0;
+  bool completed = false;         // reached the end time (or the steady state)
+  std::string failure;            // why it stopped early (instability), empty otherwise
+  long steps = 0;                 // steps of the output grid, each time_step long
+  long sub_steps = 0;             // SPH steps taken (a grid step divided by the force condition)
+  long largest_step_division = 1; // most sub-steps in one grid step
   std::size_t particles = 0;
   std::size_t fluid_particles = 0;
   double time_step = 0;

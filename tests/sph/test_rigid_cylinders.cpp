@@ -72,6 +72,24 @@ TEST(RigidCylinders, LeapFrogIsExactUnderConstantLoad) {
   EXPECT_NEAR(motions[0].angular_velocity, alpha * 300 * dt, 1e-12);
 }
 
+TEST(RigidCylinders, LeapFrogWithVaryingStepsIsExactUnderConstantLoad) {
+  // The kick (dt_{n-1} + dt_n)/2 keeps V at the half steps, so x = a t^2 / 2 stays exact when
+  // the step changes (a divided grid step); a kick of dt_n drifts at each change.
+  RigidCylinderDynamics dynamics({make_cylinder(0.3, 0.5, 0.1, 2.0)}, 1.0);
+  const auto& c = dynamics.cylinders()[0];
+  const Load load{0.4, -0.2, 0.01};
+  const double ax = load.force_x / c.mass, alpha = load.torque / c.moment_of_inertia;
+  std::vector<RigidDisplacement> displacements;
+  double t = 0;
+  for (int n = 0; n < 200; ++n) {
+    const double dt = n % 7 < 3 ? 1e-2 : 1e-2 / (1 + n % 4); // steps of 1, 1/2, 1/3, 1/4
+    dynamics.advance(dt, {load}, displacements, 0);
+    t += dt;
+    EXPECT_NEAR(c.x, 0.3 + 0.5 * ax * t * t, 1e-12);
+    EXPECT_NEAR(c.angle, 0.5 * alpha * t * t, 1e-12);
+  }
+}
+
 TEST(RigidCylinders, FixedCylindersDoNotMove) {
   RigidCylinder c = make_cylinder(0.3, 0.5, 0.1, 2.0);
   c.fixed = true;

@@ -208,6 +208,47 @@ TEST(Momentum, FluidAtRestStaysAtRestUnderGravity) {
   EXPECT_NEAR(weight_carried, weight, 0.01 * weight); // the walls carry the fluid's weight
 }
 
+TEST(Momentum, PushedFluidFollowsTheExactMotionWhenTheStepVaries) {
+  // A body force g along x on fluid at rest: until the walls' boundary layer (thickness
+  // ~ sqrt(nu t)) reaches it, the centre moves as x = g t^2 / 2 whatever the sequence of
+  // steps. The leapfrog's kick (dt_{n-1} + dt_n)/2 keeps that exact.
+  Box box = make_box();
+  FluidModel fluid;
+  fluid.rest_density = 1000;
+  fluid.viscosity = 1e-4;     // nu t = 1e-9 m^2 at t = 0.01 s: 0.03 mm, far from the centre
+  fluid.speed_of_sound = 0.5; // the acoustic CFL 0.25 h / c = 3.3e-4 s above the longest step
+  fluid.body_force_x = 0.5;
+  SolverGeometry geometry{box.length, box.info.y_min, box.info.y_max, 1.3 * box.spacing,
+                          Kernel::wendland_c2};
+  std::size_t centre = 0;
+  for (std::size_t i = 0; i < box.particles.size(); ++i)
+    if (box.particles.is_fluid(i) && std::abs(box.particles.y[i] - 0.5 * box.height) <
+                                         std::abs(box.particles.y[centre] - 0.5 * box.height))
+      centre = i;
+  const long centre_id = box.particles.id[centre];
+  WCSPHSolver solver(std::move(box.particles), fluid, geometry, 2);
+  auto x_of_centre = [&]() -> double {
+    const ParticleArrays& p = solver.particles(); // the solver sorts: find the particle by id
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.id[i] == centre_id)
+        return p.x[i];
+    return NAN;
+  };
+  const double x_start = x_of_centre();
+  std::vector<RigidMotion> motions(2);
+  std::vector<RigidDisplacement> displacements(2);
+  double t = 0;
+  for (int n = 0; n < 60; ++n) {
+    const double dt = n % 5 < 2 ? 2e-4 : 2e-4 / (1 + n % 3); // steps of 1, 1/2, 1/3
+    solver.set_time_step(dt);
+    ASSERT_TRUE(solver.evaluate(motions).ok);
+    ASSERT_TRUE(solver.advance(dt, displacements, motions).ok);
+    t += dt;
+  }
+  const double exact = 0.5 * fluid.body_force_x * t * t;
+  const double moved = std::remainder(x_of_centre() - x_start, box.length);
+  EXPECT_NEAR(moved, exact, 1e-6 * exact);
+}
 TEST(Momentum, SymmetricPairLoopAgreesWithGatherForm) {
   // The solver evaluates each pair once (compute_fluid_rates_symmetric); the gather form
   // evaluates it from both sides independently. Both must give the same rates and loads.

@@ -72,13 +72,13 @@ std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, doubl
           ResultsTable::number(c.a_over_dp),
           std::to_string(r.particles),
           ResultsTable::number(r.time_step, 4),
-          ResultsTable::number(strain > 0 ? r.steps / strain : 0.0, 5),
+          ResultsTable::number(strain > 0 ? r.sub_steps / strain : 0.0, 5),
           ResultsTable::number(wall_per_strain, 4),
           steady ? ResultsTable::number(sigma, 5) : "",
           steady ? ResultsTable::number(100 * (sigma / reference - 1), 3) : "",
           ResultsTable::number(r.wall_time_s > 0 ? r.magnetic_time_s / r.wall_time_s : 0.0, 3),
           ResultsTable::number(strain, 4),
-          std::to_string(r.steps),
+          std::to_string(r.sub_steps), // the SPH steps, sub-steps included
           ResultsTable::number(r.wall_time_s, 4),
           ResultsTable::number(widest_chain_gap(r, length), 3),
           r.completed ? (quick ? "window" : (r.steady.settled ? "steady" : "not steady"))
