@@ -701,6 +701,8 @@ TIME_COLUMNS = ["variant", "a_over_dp", "wall_s_per_strain", "error_percent", "q
 def plot_time_to_solution(args):
     path = args.inputs[0] if args.inputs else "verification/results/time-to-solution.csv"
     rows = read_table(path, TIME_COLUMNS, "./magchain verify time-to-solution --quick")
+    # the scene's Mason number (the rows at 0.14 and 0.016 compare two steps at a/dp = 18.75)
+    rows = [r for r in rows if r.get("mason_number", "0.16") in ("0.16", "")]
     variants = list(dict.fromkeys(r["variant"] for r in rows))
     colours = {v: f"C{i % 10}" for i, v in enumerate(variants)}
     fig, (cost, error) = plt.subplots(1, 2, figsize=(11, 4.2))

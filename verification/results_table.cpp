@@ -35,7 +35,6 @@ std::string ResultsTable::number(double value, int precision) {
   return s.str();
 }
 
-namespace {
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> values;
   std::stringstream s(line);
@@ -44,7 +43,6 @@ std::vector<std::string> split_csv_line(const std::string& line) {
     values.push_back(value);
   return values;
 }
-} // namespace
 
 void ResultsTable::write(const std::string& directory, const std::string& title,
                          const std::string& command, const std::string& notes) const {

@@ -7,6 +7,9 @@
 
 namespace magchain::verification {
 
+/// The fields of one line of a results CSV (unquoted; a trailing empty field is dropped).
+std::vector<std::string> split_csv_line(const std::string& line);
+
 class ResultsTable {
 public:
   ResultsTable(std::string name, std::vector<std::string> columns);

@@ -1,7 +1,9 @@
 // ./magchain verify time-to-solution [--quick]: speed against error of the time integrations
 // for the Table 1 chain (cases/table1_chain8.prm, Mn = 0.16, FE magnetics) at a/dp = 6, 9,
 // 12.5 and 18.75: wall seconds per unit strain, steps per strain, the magnetic field's share
-// of the wall time and, to the steady state, sigma* against Kang et al.'s 2.704.
+// of the wall time and, to the steady state, sigma* against Kang et al.'s 2.704. At
+// a/dp = 18.75 the implicit and the two-level projection steps also run at Mn = 0.14 and
+// 0.016, against the steady chain of Stokes flow (verify stokes-free-chain).
 // --quick stops every run at a fixed strain (0.1; the explicit step 0.01 from a/dp = 12.5)
 // and compares only the cost per strain. The full study runs each case to its steady state
 // (hours at a/dp = 18.75), one after the other on all cores, and a stopped case continues
@@ -19,17 +21,48 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
 namespace magchain::verification {
 namespace {
 
+// The scene's Mason number; the other Mason numbers' cases carry it in their labels.
+constexpr double table1_mason = 0.16;
+
 struct TimeCase {
   Integration integration;
   double a_over_dp;
-  std::string label() const { return integration.name + "_a" + ResultsTable::number(a_over_dp); }
+  double mason = table1_mason;
+  std::string label() const {
+    return integration.name + "_a" + ResultsTable::number(a_over_dp) +
+           (mason == table1_mason ? "" : "_mn" + ResultsTable::number(mason));
+  }
 };
+
+// The steady free chain in Stokes flow at the scene's contact range (verify
+// stokes-free-chain) at `mason`; NaN where the table has no converged chain there.
+double stokes_chain_sigma_star(const std::string& results_directory, double mason,
+                               double contact_range_over_a) {
+  std::ifstream csv(results_directory + "/stokes-free-chain.csv");
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> header = split_csv_line(line);
+  auto column = [&](const std::string& name) {
+    return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t range = column("contact_range_over_a"), mn = column("mason"),
+                    converged = column("converged"), sigma = column("sigma_star");
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> v = split_csv_line(line);
+    if (v.size() == header.size() && v[converged] == "yes" &&
+        std::abs(std::stod(v[mn]) - mason) < 1e-9 &&
+        std::abs(std::stod(v[range]) - contact_range_over_a) < 1e-4 && !v[sigma].empty())
+      return std::stod(v[sigma]);
+  }
+  return NAN;
+}
 
 // --quick: the strain each run stops at (the explicit step's dt ~ dp^2 makes a/dp >= 12.5
 // cost minutes per 0.01 of strain).
@@ -62,20 +95,28 @@ std::string as_cell(std::string text) {
   return text;
 }
 
-// reference: the scene's published sigma* (Kang et al.'s 2.704 at Mn = 0.16).
+// reference: the scene's published sigma* (Kang et al.: 2.704 at Mn = 0.16, 3.921 at 0.016);
+// stokes: the Stokes chain's (NaN: none).
 std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, double strain,
-                                    double length, double reference, bool quick) {
+                                    double length, double reference, double stokes, bool quick) {
   const bool steady = !quick && r.completed;
   const double sigma = r.steady.sigma_star;
   const double wall_per_strain = strain > 0 ? r.wall_time_s / strain : 0.0;
+  auto error_percent = [&](double against) {
+    return steady && std::isfinite(against) ? ResultsTable::number(100 * (sigma / against - 1), 3)
+                                            : "";
+  };
   return {c.integration.name,
           ResultsTable::number(c.a_over_dp),
+          ResultsTable::number(c.mason),
           std::to_string(r.particles),
           ResultsTable::number(r.time_step, 4),
           ResultsTable::number(strain > 0 ? r.sub_steps / strain : 0.0, 5),
           ResultsTable::number(wall_per_strain, 4),
           steady ? ResultsTable::number(sigma, 5) : "",
-          steady ? ResultsTable::number(100 * (sigma / reference - 1), 3) : "",
+          error_percent(reference),
+          std::isfinite(stokes) ? ResultsTable::number(stokes, 6) : "",
+          error_percent(stokes),
           ResultsTable::number(r.wall_time_s > 0 ? r.magnetic_time_s / r.wall_time_s : 0.0, 3),
           ResultsTable::number(strain, 4),
           std::to_string(r.sub_steps), // the SPH steps, sub-steps included
@@ -105,12 +146,18 @@ int run_time_to_solution(const StudyOptions& options) {
         continue;
       cases.push_back({integration, r});
     }
+  // Below the fold of the Stokes chain (Mn = 0.14) and in the strong field (Mn = 0.016):
+  // the baseline and the fast step at the paper's resolution, against the Stokes chain
+  for (double mason : {0.14, 0.016})
+    for (const char* name : {"implicit", "projection-two-level"})
+      cases.push_back({time_integration(name), 18.75, mason});
   cases = select_cases(cases, options);
   ResultsTable table("time-to-solution",
-                     {"variant", "a_over_dp", "particles", "dt", "steps_per_strain",
-                      "wall_s_per_strain", "sigma_star", "error_percent", "magnetic_share",
-                      "strain", "steps", "wall_time_s", "widest_gap_over_a", "status", "quick"});
-  table.keep_other_cases({"variant", "a_over_dp"});
+                     {"variant", "a_over_dp", "mason_number", "particles", "dt", "steps_per_strain",
+                      "wall_s_per_strain", "sigma_star", "error_percent", "stokes_sigma_star",
+                      "stokes_error_percent", "magnetic_share", "strain", "steps", "wall_time_s",
+                      "widest_gap_over_a", "status", "quick"});
+  table.keep_other_cases({"variant", "a_over_dp", "mason_number"});
   std::vector<std::vector<std::string>> rows(cases.size());
   int failures = 0;
   const std::string command =
@@ -135,7 +182,12 @@ int run_time_to_solution(const StudyOptions& options) {
       "the wall time. Quick rows (quick = 1) stop at gdot t = 0.1 (explicit from a/dp = 12.5: "
       "0.01) and compare only the cost; full rows run to the steady state (three successive "
       "0.5-strain windows within 2e-3, up to gdot t = 8): sigma* and its error against Kang "
-      "et al.'s 2.704. widest_gap_over_a: the widest surface gap between neighbours along the "
+      "et al. (2.704 at Mn = 0.16, 3.921 at 0.016). mason_number: the scene's 0.16, or 0.14 "
+      "and 0.016 for implicit and projection-two-level at a/dp = 18.75; stokes_sigma_star: the "
+      "steady free chain in Stokes flow with the same magnetics and contact "
+      "(stokes-free-chain.csv; none at Mn = 0.16, past its fold), and the error against it. "
+      "steps: the SPH steps, a divided grid step's sub-steps included. widest_gap_over_a: the "
+      "widest surface gap between neighbours along the "
       "chain at the end over a (the contact range is a/18.75 = 0.053): a larger value says the "
       "chain came apart.";
   auto write = [&] {
@@ -153,6 +205,7 @@ int run_time_to_solution(const StudyOptions& options) {
             "build/verification/time-to-solution/" + c.label() + (options.quick ? "_quick" : "");
         std::vector<std::string> overrides = c.integration.overrides;
         overrides.push_back("SPH/particles per radius=" + ResultsTable::number(c.a_over_dp));
+        overrides.push_back("Magnetics/Mason number=" + ResultsTable::number(c.mason));
         overrides.push_back("Output/directory=" + directory);
         if (options.quick)
           overrides.push_back("Time/end strain=" + ResultsTable::number(quick_strain(c)));
@@ -170,10 +223,12 @@ int run_time_to_solution(const StudyOptions& options) {
           ++failures;
           std::cerr << "time-to-solution: " << c.label() << " stopped: " << result.failure << "\n";
         }
+        const double stokes = stokes_chain_sigma_star(
+            options.results_directory, c.mason, scene.contact_range() / scene.particles.radius);
         rows[k] = result_row(c, result, strain, scene.domain.length, scene.reference_sigma_star(),
-                             options.quick);
-        std::cerr << "time-to-solution: " << c.label() << ": " << rows[k][5] << " wall s per strain"
-                  << (options.quick ? "" : ", sigma* " + rows[k][6]) << "\n";
+                             stokes, options.quick);
+        std::cerr << "time-to-solution: " << c.label() << ": " << rows[k][6] << " wall s per strain"
+                  << (options.quick ? "" : ", sigma* " + rows[k][7]) << "\n";
         write();
       },
       /*workers=*/1, // one run at a time on all cores (timings; gmsh and Trilinos are not
