@@ -171,7 +171,10 @@ StepProblem WCSPHSolver::evaluate_with(const KernelType& kernel,
     for (std::size_t i = 0; i < n; ++i)
       p.drho_dt[i] = 0.0;
     projection_.set_preconditioner(fluid_.projection_preconditioner);
-    projection_.set_density_relaxation(fluid_.projection_density_relaxation);
+    const double relaxation_share = fluid_.projection_relaxation_step > 0
+                                        ? planned_dt_ / fluid_.projection_relaxation_step
+                                        : 1.0;
+    projection_.set_density_relaxation(fluid_.projection_density_relaxation * relaxation_share);
     projection_.set_compressibility_speed(fluid_.speed_of_sound);
     projection_.assemble(p, cells_, kernel, viscous.corrected);
     projection_.set_incremental(fluid_.projection_incremental);

@@ -44,6 +44,9 @@ struct FluidModel {
   bool projection = false;
   double projection_tolerance = 1e-6;          // conjugate-gradient relative residual
   double projection_density_relaxation = 0.05; // alpha of the density-invariance term
+  // The step alpha is per [s] (0: each step's own): a shorter step relaxes alpha dt / dt_alpha,
+  // so that the relaxation rate alpha / dt_alpha does not depend on a divided step's sub-steps
+  double projection_relaxation_step = 0;
   bool projection_incremental = true;          // p^n in the predictor (else p solved whole)
   PressurePreconditioner projection_preconditioner = PressurePreconditioner::jacobi;
   // Density by summation, rho_i = m_i sum_j W_ij / S over fluid and boundary particles, with

@@ -577,10 +577,11 @@ void declare_time(ParameterHandler& prm) {
   prm.declare_entry("max steps", std::to_string(defaults.max_steps), Integer(0),
                     "Stop after this many steps; 0 = no limit");
   prm.declare_entry("divide steps", default_text(defaults.divide_steps), Bool(),
-                    "Divide a step into sub-steps where the last rates' force condition (or, "
-                    "with the projection, the advection CFL on the measured speed) asks for a "
-                    "shorter one; the output grid keeps the scene's dt (docs/method.md). false: "
-                    "one step each, and a run that needs shorter ones stops");
+                    "Projection: divide a step into sub-steps where the last rates' force "
+                    "condition or the advection CFL on the measured speed asks for a shorter "
+                    "one; the output grid keeps the scene's dt (docs/method.md). false: one step "
+                    "each, and a run that needs shorter ones stops. The weakly compressible "
+                    "steps never divide");
 }
 
 void parse_time(ParameterHandler& prm, Scene& scene, GivenInputs& /*given*/) {

@@ -133,7 +133,7 @@ struct TimeSettings {
   double end_strain = 5.0;  // steady: simulated strain gdot0 t
   double end_time = 0.0;    // [s]; overrides periods / end strain when > 0
   long max_steps = 0;       // 0 = unlimited
-  bool divide_steps = true; // sub-steps where the force or advection condition asks for them
+  bool divide_steps = true; // projection: sub-steps where the force or advection CFL asks
 };
 
 struct RheologySettings {

@@ -147,6 +147,7 @@ ChannelFlow build_channel_flow(const Scene& scene, double body_acceleration) {
   const double dt =
       time_step(!scene.sph.implicit_viscosity, !scene.contact.implicit, scene.sph.projection);
   flow.time_step = dt;
+  fluid.projection_relaxation_step = dt; // alpha per step of the scene (a divided step's share)
   if (scene.sph.transport_shift_explicit_step && fluid.transport_pressure > 0)
     fluid.transport_shift_time = time_step(true, true);
   else if (scene.sph.projection && fluid.transport_pressure > 0) {

@@ -267,24 +267,25 @@ sph::StepProblem CoupledRun::grid_step(long n, double t) {
   return {};
 }
 
-// Sub-steps for a span from the last rates. The force condition divides as soon as it fails,
-// into sub-steps within it: the check's factor 2 is the margin for the accelerations' growth
-// within one. The projection, whose dt is the advection CFL on a velocity scale, divides
-// where the measured fluid speed exceeds the scale 1.5 times (a squeeze flow in a closing
-// gap), into sub-steps at that CFL on the measured speed; the margin keeps the wall-adjacent
-// fluid, which moves at about the wall speed, from dividing every step.
+// Sub-steps for a span from the last rates, for the projection, whose dt is the advection
+// CFL on a velocity scale: the weakly compressible steps' dt bounds every rate already, and
+// there a failing force condition is an instability that sub-steps would hide. The force
+// condition divides as soon as it fails, into sub-steps within it: the check's factor 2 is
+// the margin for the accelerations' growth within one. The advection CFL divides where the
+// measured fluid speed exceeds the scale 1.5 times (a squeeze flow in a closing gap), into
+// sub-steps at that CFL on the measured speed; the margin keeps the wall-adjacent fluid,
+// which moves at about the wall speed, from dividing every step.
 long CoupledRun::step_division(double span) const {
   const sph::WCSPHSolver& solver = *flow_.solver;
   long division = 1;
-  if (!scene_.time.divide_steps)
+  if (!scene_.time.divide_steps || !scene_.sph.projection)
     return division;
   auto divide = [&](double target_step, double tolerance) {
     if (tolerance * target_step < span)
       division = std::max(division, static_cast<long>(std::ceil(span / target_step)));
   };
   divide(solver.force_time_step(), 1.0);
-  if (scene_.sph.projection)
-    divide(solver.advection_time_step(scene_.sph.cfl_number), 1.5);
+  divide(solver.advection_time_step(scene_.sph.cfl_number), 1.5);
   return division;
 }
 

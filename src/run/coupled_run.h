@@ -2,8 +2,8 @@
 //
 //   setup()                      the field at the initial positions, the channel, outputs
 //   resume()                     the state of a checkpoint (one assignment of LoopState)
-//   for each step of the output grid (grid_step(): one SPH step, or sub-steps where the
-//   force condition asks for a shorter one):
+//   for each step of the output grid (grid_step(): one SPH step, or with the projection
+//   sub-steps where the last rates ask for a shorter one):
 //     cylinders_.position_loads  contact, magnetic, film (the positions at t_n)
 //     fluid_rates()              the SPH rates (the time-integration variant is the solver's)
 //     cylinders_.body_loads      each cylinder's loads by origin
@@ -80,7 +80,7 @@ private:
   ChannelFlow flow_;
   double dt_ = 0; // the scene's step: the output grid's spacing
   // More sub-steps than this and the projection's step nears the acoustic one it replaces
-  // (docs/performance.md); a weakly compressible step that asks for them is blowing up.
+  // (docs/performance.md).
   static constexpr long max_step_division = 32;
   long total_steps_ = 0;
   std::string directory_;

@@ -1,6 +1,6 @@
 // The divided grid step (CoupledRun::grid_step): where the fluid's measured speed or
-// acceleration asks for a shorter step than the scene's, the run takes sub-steps and keeps
-// the output grid of the scene's dt.
+// acceleration asks the projection for a shorter step than the scene's, the run takes
+// sub-steps and keeps the output grid of the scene's dt; the weakly compressible steps stop.
 #include "src/input/scene.h"
 #include "src/run/simulation.h"
 #include "tests/run/quiet_run.h"
@@ -15,6 +15,10 @@ using namespace magchain;
 
 namespace {
 
+Scene table1_scene(const std::vector<std::string>& overrides) {
+  return read_scene(std::string(MAGCHAIN_SOURCE_DIR) + "/cases/table1_chain8.prm", overrides);
+}
+
 // The Table 1 chain at Mn = 0.016, a/dp = 6, with the projection step, from the linear-shear
 // start: the field closes the gaps at several times the wall speed.
 RunResult projection_chain(const std::string& cfl, double end_strain) {
@@ -27,9 +31,7 @@ RunResult projection_chain(const std::string& cfl, double end_strain) {
                                               "SPH/pressure preconditioner=two-level",
                                               "SPH/CFL number=" + cfl,
                                               "Time/end strain=" + std::to_string(end_strain)};
-  const Scene scene =
-      read_scene(std::string(MAGCHAIN_SOURCE_DIR) + "/cases/table1_chain8.prm", overrides);
-  return simulate(scene, test::quiet());
+  return simulate(table1_scene(overrides), test::quiet());
 }
 
 // Mean wall stress at strain s, linear between the rows around it.
@@ -63,4 +65,20 @@ TEST(StepDivision, DividedProjectionStepsFollowTheRunAtAQuarterOfTheStep) {
     const double reference = stress_at(fine, s);
     EXPECT_NEAR(stress_at(divided, s), reference, 0.04 * std::abs(reference)) << "strain " << s;
   }
+}
+
+TEST(StepDivision, WeaklyCompressibleStepStopsAtItsInstabilityInsteadOfDividing) {
+  // The partitioned body update at Re_p = 0.000625 is unstable at the implicit step's dt
+  // (dt (2 K a^2 + 2 pi eta a^2) / I > 2, docs/limitations.md): the run stops within a few
+  // steps with a time-step collapse and never takes a sub-step.
+  const RunResult r =
+      simulate(table1_scene({"Magnetics/solver=none", "Magnetics/Mason number=0",
+                             "Fluid/particle Reynolds number=0.000625", "SPH/viscous step=implicit",
+                             "SPH/body coupling=partitioned", "Time/end strain=0.1"}),
+               test::quiet());
+  EXPECT_FALSE(r.completed);
+  EXPECT_NE(r.failure.find("time step collapse"), std::string::npos) << r.failure;
+  EXPECT_LT(r.steps, 100);
+  EXPECT_EQ(r.sub_steps, r.steps);
+  EXPECT_EQ(r.largest_step_division, 1);
 }
