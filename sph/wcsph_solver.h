@@ -47,7 +47,7 @@ struct FluidModel {
   // The step alpha is per [s] (0: each step's own): a shorter step relaxes alpha dt / dt_alpha,
   // so that the relaxation rate alpha / dt_alpha does not depend on a divided step's sub-steps
   double projection_relaxation_step = 0;
-  bool projection_incremental = true;          // p^n in the predictor (else p solved whole)
+  bool projection_incremental = true; // p^n in the predictor (else p solved whole)
   PressurePreconditioner projection_preconditioner = PressurePreconditioner::jacobi;
   // Density by summation, rho_i = m_i sum_j W_ij / S over fluid and boundary particles, with
   // S = V sum_lattice W of the square lattice of spacing sqrt(V) the run starts from, so that
