@@ -156,3 +156,47 @@ TEST(Projection, KeepsTheVelocityDivergenceFreeOverManySteps) {
   EXPECT_NEAR(-loads[1].force_x / length, stress, 0.01 * stress);
   EXPECT_NEAR(loads[0].force_x / length, stress, 0.01 * stress);
 }
+
+TEST(Projection, DensityInvarianceRelaxesAtOneRateWhateverTheSubStep) {
+  // Jittered fluid at rest: the first step's only drive is the density-invariance term, and
+  // the velocity it makes is the rate at which the number-density error relaxes. With
+  // alpha per scene step dt_alpha (FluidModel::projection_relaxation_step) a step of dt/2
+  // makes the same velocity as a step of dt; with alpha per step (0) it makes twice as much.
+  auto relaxation_speed = [](double dt, double relaxation_step) {
+    LatticeInfo info;
+    ParticleArrays particles = channel_particles(info);
+    std::mt19937 random(5);
+    std::uniform_real_distribution<double> jitter(-0.1, 0.1);
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (particles.is_fluid(i)) {
+        particles.x[i] += jitter(random) * 0.0005;
+        particles.y[i] += jitter(random) * 0.0005;
+      }
+    FluidModel fluid;
+    fluid.rest_density = rest_density;
+    fluid.viscosity = 1e-3;
+    fluid.implicit_viscosity = true;
+    fluid.projection = true;
+    fluid.projection_tolerance = 1e-12;
+    fluid.projection_relaxation_step = relaxation_step;
+    fluid.speed_of_sound = 1e4; // the implicit equation of state's term negligible
+    SolverGeometry geometry{length, info.y_min, info.y_max, 1.3 * 0.0005, Kernel::wendland_c2};
+    WCSPHSolver solver(std::move(particles), fluid, geometry, 2);
+    solver.set_time_step(dt);
+    std::vector<RigidMotion> motions(2);
+    std::vector<RigidDisplacement> displacements(2);
+    EXPECT_TRUE(solver.evaluate(motions).ok);
+    EXPECT_TRUE(solver.advance(dt, displacements, motions).ok);
+    double fastest = 0;
+    const ParticleArrays& p = solver.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.is_fluid(i))
+        fastest = std::max(fastest, std::hypot(p.vx[i], p.vy[i]));
+    return fastest;
+  };
+  const double dt = 0.01;
+  const double full = relaxation_speed(dt, dt);
+  ASSERT_GT(full, 0.0);
+  EXPECT_NEAR(relaxation_speed(0.5 * dt, dt), full, 1e-4 * full);
+  EXPECT_NEAR(relaxation_speed(0.5 * dt, 0.0), 2 * full, 1e-3 * full);
+}

@@ -39,7 +39,7 @@ struct Table1Case {
   bool explicit_transport_shift = false;
   // a time integration of verification/time_integrations.h instead (suffix _NAME): its
   // settings replace the flags above
-  std::string integration;
+  std::string integration = {};
   std::string label() const {
     std::ostringstream s;
     s << magnetics << "_mn" << mason << "_a" << a_over_dp;

@@ -54,6 +54,8 @@ double stokes_chain_sigma_star(const std::string& results_directory, double maso
   };
   const std::size_t range = column("contact_range_over_a"), mn = column("mason"),
                     converged = column("converged"), sigma = column("sigma_star");
+  if (std::max({range, mn, converged, sigma}) >= header.size()) // no table, or another one
+    return NAN;
   while (std::getline(csv, line)) {
     const std::vector<std::string> v = split_csv_line(line);
     if (v.size() == header.size() && v[converged] == "yes" &&
