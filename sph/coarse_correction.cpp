@@ -8,13 +8,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace magchain::sph {
 
 struct CoarseCorrection::Factor {
   Eigen::SparseMatrix<double> matrix;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool analysed = false;
-  mutable Eigen::MatrixXd rhs, solution;
+  mutable Eigen::MatrixXd partial, rhs, solution; // per-thread P^T r, P^T r, A_c^-1 P^T r
 };
 
 CoarseCorrection::CoarseCorrection() : factor_(std::make_unique<Factor>()) {}
@@ -111,17 +113,42 @@ void CoarseCorrection::factor() {
 void CoarseCorrection::add_correction(const double* r, double* z, int components) const {
   const Factor& f = *factor_;
   const Eigen::Index coarse = static_cast<Eigen::Index>(coarse_size());
-  f.rhs.setZero(coarse, components);
   const std::size_t unknowns = aggregate_.size();
-  for (std::size_t k = 0; k < unknowns; ++k)
-    if (aggregate_[k] >= 0)
-      for (int c = 0; c < components; ++c)
-        f.rhs(aggregate_[k], c) += r[k * components + c];
-  f.solution = f.ldlt.solve(f.rhs);
-  for (std::size_t k = 0; k < unknowns; ++k)
-    if (aggregate_[k] >= 0)
-      for (int c = 0; c < components; ++c)
-        z[k * components + c] += f.solution(aggregate_[k], c);
+  const int threads = unknowns >= 4096 ? omp_get_max_threads() : 1;
+  if (f.partial.rows() != coarse || f.partial.cols() != components * threads)
+    f.partial.resize(coarse, components * threads);
+  if (f.rhs.rows() != coarse || f.rhs.cols() != components) {
+    f.rhs.resize(coarse, components);
+    f.solution.resize(coarse, components);
+  }
+  // P^T r (per-thread sums, then added), A_c^-1 one component per thread, z += P x
+#pragma omp parallel num_threads(threads)
+  {
+    const int thread = omp_get_thread_num();
+    f.partial.middleCols(thread * components, components).setZero();
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < unknowns; ++k)
+      if (aggregate_[k] >= 0)
+        for (int c = 0; c < components; ++c)
+          f.partial(aggregate_[k], thread * components + c) += r[k * components + c];
+#pragma omp for schedule(static)
+    for (Eigen::Index a = 0; a < coarse; ++a)
+      for (int c = 0; c < components; ++c) {
+        double sum = 0;
+        for (int t = 0; t < threads; ++t)
+          sum += f.partial(a, t * components + c);
+        f.rhs(a, c) = sum;
+      }
+#pragma omp for schedule(static)
+    for (int c = 0; c < components; ++c)
+      f.solution.col(c) = f.ldlt.solve(f.rhs.col(c));
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < unknowns; ++k)
+      if (aggregate_[k] >= 0)
+        for (int c = 0; c < components; ++c)
+          z[k * components + c] += f.solution(aggregate_[k], c);
+  }
 }
 
 } // namespace magchain::sph

@@ -168,6 +168,18 @@ void ImplicitViscousStep::setup_bodies(const ParticleArrays& p,
     arm_y_[j] = arm_y;
     translation_factor_[j] = 1.0 + beta_sum;
   }
+  // The fluid rows with a body particle among their neighbours: only they add pair terms to
+  // the body rows in apply_matrix.
+  if (touches_body_.size() < n)
+    touches_body_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    bool touches = false;
+    const std::uint32_t* columns = &column_[i * stride];
+    for (std::uint32_t s = 0; p.is_fluid(i) && !touches && s < count_[i]; ++s)
+      touches = body_slot_[columns[s]] >= 0;
+    touches_body_[i] = touches;
+  }
 }
 
 void ImplicitViscousStep::apply_matrix(const ParticleArrays& p, const std::vector<double>& u,
@@ -203,7 +215,7 @@ void ImplicitViscousStep::apply_matrix(const ParticleArrays& p, const std::vecto
         sum_x += c[s] * w[2 * j];
         sum_y += c[s] * w[2 * j + 1];
       }
-      for (std::uint32_t s = 0; body_sum && s < count; ++s) {
+      for (std::uint32_t s = 0; body_sum && touches_body_[i] && s < count; ++s) {
         const std::uint32_t j = columns[s];
         const double* other = &w[2 * j];
         if (!p.is_fluid(j) && body_slot_[j] >= 0) {

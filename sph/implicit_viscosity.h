@@ -196,6 +196,7 @@ private:
   const ImplicitBodySystem* bodies_ = nullptr;
   std::vector<std::int32_t> slot_of_body_; // body index -> its slot in bodies_, -1: none
   std::vector<std::int32_t> body_slot_;    // per boundary particle: its body's slot, -1: none
+  std::vector<std::uint8_t> touches_body_; // per particle: a fluid row with a body neighbour
   std::vector<double> translation_factor_; // 1 + sum_f beta_jf
   std::vector<double> lever_x_, lever_y_;  // r_j - c (nearest periodic image)
   std::vector<double> arm_x_, arm_y_;      // rho_j

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -164,8 +165,11 @@ int run_time_to_solution(const StudyOptions& options) {
   int failures = 0;
   const std::string command =
       std::string("./magchain verify time-to-solution") + (options.quick ? " --quick" : "");
+  const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
   const std::string notes =
-      "cases/table1_chain8.prm (N = 8, chi = 1, Mn = 0.16, FE magnetics) from the linear-shear "
+      std::string("Idle threads: OMP_WAIT_POLICY = ") +
+      (wait_policy ? wait_policy : "unset (OpenMP's own, as ./magchain run)") +
+      ". cases/table1_chain8.prm (N = 8, chi = 1, Mn = 0.16, FE magnetics) from the linear-shear "
       "start. Variants: explicit, the explicit viscous step (dt <= 0.0625 h^2/nu); implicit, "
       "backward Euler (sph/implicit_viscosity.h, dt from the acoustic CFL and the contact "
       "limit); crank-nicolson, theta = 1/2 with the cylinders solved with the fluid "
