@@ -57,3 +57,10 @@ add_test(NAME plot.sweep_forces
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_sweep_forces_plot.sh
                  ${CMAKE_SOURCE_DIR}/plot/magchain_plot.py)
 set_tests_properties(plot.sweep_forces PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# verification/chain_mode.py: the chain's mean vertical velocity over the wall speed, per
+# half-strain window, from a tiny cylinders.csv (a turning pair has none).
+add_test(NAME scripts.chain_mode
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_chain_mode.sh
+                 ${CMAKE_SOURCE_DIR}/verification/chain_mode.py)
+set_tests_properties(scripts.chain_mode PROPERTIES TIMEOUT 60)
