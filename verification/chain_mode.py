@@ -19,14 +19,21 @@ WINDOW = 0.5
 
 def mean_vertical_velocity(directory):
     """(t, strain, V) per output row of cylinders.csv."""
+    text = open(f"{directory}/cylinders.csv").read()
+    lines = text.splitlines()
+    if not text.endswith("\n"):
+        lines = lines[:-1]  # a line still being written by a running case
     by_time = {}
-    for r in csv.DictReader(open(f"{directory}/cylinders.csv")):
+    for r in csv.DictReader(lines):
         if None in r.values() or "" in (r["vy"], r["strain"]):
-            continue  # a line still being written
+            continue
         by_time.setdefault(float(r["t"]), []).append(r)
+    count = max((len(rows) for rows in by_time.values()), default=0)
     series = []
     for t in sorted(by_time):
         rows = by_time[t]
+        if len(rows) < count:
+            continue  # a time whose cylinders are not all written yet
         series.append((t, float(rows[0]["strain"]), sum(float(r["vy"]) for r in rows) / len(rows)))
     return series
 
