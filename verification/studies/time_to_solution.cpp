@@ -100,6 +100,13 @@ std::string as_cell(std::string text) {
 
 // reference: the scene's published sigma* (Kang et al.: 2.704 at Mn = 0.16, 3.921 at 0.016);
 // stokes: the Stokes chain's (NaN: none).
+// OMP_WAIT_POLICY as this run has it: "openmp" where it is unset (OpenMP's own, as
+// ./magchain run); sleeping threads cost the projection about 1.5 times its wall time.
+std::string wait_policy() {
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  return policy && *policy ? policy : "openmp";
+}
+
 std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, double strain,
                                     double length, double reference, double stokes, bool quick) {
   const bool steady = !quick && r.completed;
@@ -127,6 +134,7 @@ std::vector<std::string> result_row(const TimeCase& c, const RunResult& r, doubl
           ResultsTable::number(widest_chain_gap(r, length), 3),
           r.completed ? (quick ? "window" : (r.steady.settled ? "steady" : "not steady"))
                       : "stopped: " + as_cell(r.failure),
+          wait_policy(),
           quick ? "1" : "0"};
 }
 
@@ -159,17 +167,14 @@ int run_time_to_solution(const StudyOptions& options) {
                      {"variant", "a_over_dp", "mason_number", "particles", "dt", "steps_per_strain",
                       "wall_s_per_strain", "sigma_star", "error_percent", "stokes_sigma_star",
                       "stokes_error_percent", "magnetic_share", "strain", "steps", "wall_time_s",
-                      "widest_gap_over_a", "status", "quick"});
+                      "widest_gap_over_a", "status", "omp_wait_policy", "quick"});
   table.keep_other_cases({"variant", "a_over_dp", "mason_number"});
   std::vector<std::vector<std::string>> rows(cases.size());
   int failures = 0;
   const std::string command =
       std::string("./magchain verify time-to-solution") + (options.quick ? " --quick" : "");
-  const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
   const std::string notes =
-      std::string("Idle threads: OMP_WAIT_POLICY = ") +
-      (wait_policy ? wait_policy : "unset (OpenMP's own, as ./magchain run)") +
-      ". cases/table1_chain8.prm (N = 8, chi = 1, Mn = 0.16, FE magnetics) from the linear-shear "
+      "cases/table1_chain8.prm (N = 8, chi = 1, Mn = 0.16, FE magnetics) from the linear-shear "
       "start. Variants: explicit, the explicit viscous step (dt <= 0.0625 h^2/nu); implicit, "
       "backward Euler (sph/implicit_viscosity.h, dt from the acoustic CFL and the contact "
       "limit); crank-nicolson, theta = 1/2 with the cylinders solved with the fluid "
@@ -195,7 +200,9 @@ int run_time_to_solution(const StudyOptions& options) {
       "steps: the SPH steps, a divided grid step's sub-steps included. widest_gap_over_a: the "
       "widest surface gap between neighbours along the "
       "chain at the end over a (the contact range is a/18.75 = 0.053): a larger value says the "
-      "chain came apart.";
+      "chain came apart. omp_wait_policy: the run's OMP_WAIT_POLICY (openmp: unset, OpenMP's "
+      "own, as ./magchain verify time-to-solution and ./magchain run leave it; passive: "
+      "sleeping threads, about 1.5 times the projection's wall time).";
   auto write = [&] {
     ResultsTable partial = table;
     for (const auto& row : rows)
